@@ -37,6 +37,9 @@ enum Command {
     /// The main job: check the default scene, generate and record the
     /// default dataset, and report each stage.
     Pipeline(commands::pipeline::PipelineArgs),
+    /// The pipeline's report as an HTML page in --out, with every figure of
+    /// the earlier commands and links to the recordings.
+    Report(commands::report::ReportArgs),
     /// Generate narrated demonstrations of plans by synthetic users, one MCAP
     /// file per user and plan.
     Generate(commands::generate::GenerateArgs),
@@ -112,6 +115,7 @@ fn main() -> ExitCode {
         Command::Render(a) => commands::render::run(a),
         Command::Sim(a) => commands::sim::run(a),
         Command::Pipeline(a) => commands::pipeline::run(a),
+        Command::Report(a) => commands::report::run(a),
         Command::Generate(a) => commands::generate::run(a),
         Command::GenerateMoves(a) => commands::generate::run_moves(a),
         Command::Inspect(a) => commands::inspect::run(a),

@@ -6,6 +6,7 @@ use crate::UsageError;
 use crate::identification::{evaluations, identify_paths};
 use clap::Args;
 use slhap_learning::identify::{IdentifyConfig, Table, Variant, table, variant_table};
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `slhap identify`.
@@ -50,10 +51,12 @@ pub fn parse_variant(s: &str) -> Result<Variant, UsageError> {
 }
 
 /// Prints Table I.
-pub fn print_table(t: &Table) {
-    println!("{:<14} {:>13} {:>8} {:>14}", "primitive", "viable", "", "error mean (sd)");
+pub fn table_text(t: &Table) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    writeln!(out, "{:<14} {:>13} {:>8} {:>14}", "primitive", "viable", "", "error mean (sd)")?;
     for r in t.rows.iter().chain(std::iter::once(&t.all)) {
-        println!(
+        writeln!(
+            out,
             "{:<14} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})",
             r.primitive,
             r.viable,
@@ -61,8 +64,9 @@ pub fn print_table(t: &Table) {
             100.0 * r.viable_fraction(),
             r.error_mean,
             r.error_sd
-        );
+        )?;
     }
+    Ok(out)
 }
 
 /// Runs `slhap identify`.
@@ -139,7 +143,7 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
             return Ok(());
         }
         println!("Table I: {} on {} users", variants[0].name(), results.len());
-        print_table(&t);
+        print!("{}", table_text(&t)?);
     }
     print_queries(&results);
     let mut counts: Vec<(String, usize)> = Vec::new();

@@ -17,6 +17,7 @@ use slhap_learning::relevance::{
 use slhap_sim::Scene;
 use slhap_sim::demonstration::{self as sim_demo, MoveExperiment, NoiseParams, SnapshotPhase, demonstrate_moves};
 use std::collections::BTreeMap;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 /// Arguments of `slhap recommend`.
@@ -492,12 +493,14 @@ pub fn quick_winners(n: usize, seed: u64) -> anyhow::Result<Vec<QuickWinner>> {
 pub const PIPELINE_DEMOS: usize = 3;
 
 /// Prints the pipeline's winners table.
-pub fn print_quick_winners(w: &[QuickWinner], n: usize) -> anyhow::Result<()> {
+pub fn quick_winners_text(w: &[QuickWinner], n: usize) -> anyhow::Result<String> {
+    let mut out = String::new();
     let kb_names = &KnowledgeBase::move_default()?;
-    println!("  {:<14} {:<32} {:<38} conditional entropy", "experiment", "expected", "entropy");
+    writeln!(out, "  {:<14} {:<32} {:<38} conditional entropy", "experiment", "expected", "entropy")?;
     for q in w {
         let mark = |t: &str| if t == q.expected { "ok" } else { "--" };
-        println!(
+        writeln!(
+            out,
             "  {:<14} {:<32} {} T{:<3}{:<31} {} T{:<3}{}",
             q.experiment,
             q.expected,
@@ -507,12 +510,12 @@ pub fn print_quick_winners(w: &[QuickWinner], n: usize) -> anyhow::Result<()> {
             mark(&q.conditional),
             template_number(kb_names, &q.conditional),
             q.conditional
-        );
+        )?;
     }
     let hits = w.iter().filter(|q| q.entropy == q.expected).count();
     let chits = w.iter().filter(|q| q.conditional == q.expected).count();
-    println!("  {n} demonstrations each: entropy picks the expected template in {hits} of 4, conditional entropy in {chits} of 4");
-    Ok(())
+    writeln!(out, "  {n} demonstrations each: entropy picks the expected template in {hits} of 4, conditional entropy in {chits} of 4")?;
+    Ok(out)
 }
 
 /// Everything `recommend --experiments` reports.
@@ -659,15 +662,29 @@ fn print_experiments(kb: &KnowledgeBase, r: &ExperimentsReport) {
     println!("time: {}", t.join(", "));
 }
 
-/// `slhap plot relevance`: runs the experiments and draws the nDCG bars (and the grid).
-pub fn run_plot(out: &Path, grid: Option<&Path>, experiments: &ExperimentArgs) -> anyhow::Result<()> {
+/// Runs the four move experiments of `spec` and draws their nDCG bars to `bars` (and the grid of
+/// selected templates to `grid`).
+pub fn draw_experiment_plots(
+    bars: &Path,
+    grid: Option<&Path>,
+    spec: &ExperimentsSpec,
+    progress: bool,
+) -> anyhow::Result<Vec<ExperimentOutcome>> {
     let (kb, labels) = load_kb_and_labels(None, None)?;
-    let spec = ExperimentsSpec::new(experiments)?;
-    let (outcomes, _) = run_experiments(&kb, &labels, &RelevanceConfig::default(), &spec, true)?;
-    crate::plots::relevance::ndcg_bars(&outcomes, Measure::Entropy, out)?;
-    println!("wrote {}", out.display());
+    let (outcomes, _) = run_experiments(&kb, &labels, &RelevanceConfig::default(), spec, progress)?;
+    crate::plots::relevance::ndcg_bars(&outcomes, Measure::Entropy, bars)?;
     if let Some(g) = grid {
         crate::plots::relevance::winner_grid(&outcomes, &kb, g)?;
+    }
+    Ok(outcomes)
+}
+
+/// `slhap plot relevance`: runs the experiments and draws the nDCG bars (and the grid).
+pub fn run_plot(out: &Path, grid: Option<&Path>, experiments: &ExperimentArgs) -> anyhow::Result<()> {
+    let spec = ExperimentsSpec::new(experiments)?;
+    let outcomes = draw_experiment_plots(out, grid, &spec, true)?;
+    println!("wrote {}", out.display());
+    if let Some(g) = grid {
         println!("wrote {}", g.display());
     }
     for o in &outcomes {

@@ -1,37 +1,82 @@
-//! Printing generated datasets.
+//! `slhap report --out DIR`: the pipeline's report as an HTML page, with
+//! every figure of the earlier commands and links to the recordings.
 
-use crate::dataset::Dataset;
+use crate::commands::pipeline::{Outcome, PipelineArgs};
+use clap::Args;
+use std::fmt::Write as _;
 
-/// Prints a dataset report: files, sizes, corrections, speed.
-pub fn print_dataset(ds: &Dataset, json: bool) -> anyhow::Result<()> {
-    if json {
-        println!("{}", serde_json::to_string_pretty(ds)?);
-        return Ok(());
-    }
-    println!("{:<28} {:>5} {:>8} {:>6} {:>6} {:>10}", "file", "user", "seconds", "prims", "corr", "bytes");
-    for f in &ds.files {
-        let name = f.path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+/// Arguments of `slhap report`: those of `slhap pipeline`; `--out` is where
+/// the page (`index.html`), its figures and the recordings go.
+#[derive(Args)]
+pub struct ReportArgs {
+    #[command(flatten)]
+    pipeline: PipelineArgs,
+}
+
+/// Runs `slhap report`.
+pub fn run(a: ReportArgs) -> anyhow::Result<()> {
+    let a = a.pipeline;
+    let outcome = crate::commands::pipeline::execute(&a, true)?;
+    let page = a.out.join("index.html");
+    std::fs::write(&page, html(&outcome)?).map_err(|e| anyhow::anyhow!("{}: {e}", page.display()))?;
+    let json = a.out.join("report.json");
+    std::fs::write(&json, serde_json::to_string_pretty(&outcome.json)?).map_err(|e| anyhow::anyhow!("{}: {e}", json.display()))?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&outcome.json)?);
+    } else {
+        println!();
         println!(
-            "{name:<28} {:>5} {:>8.1} {:>6} {:>6} {:>10}{}",
-            f.user,
-            f.seconds,
-            f.primitives,
-            f.corrections,
-            f.bytes,
-            if f.complete { "" } else { "  (partial)" }
+            "wrote {} ({} figures, {} recordings linked) and {}",
+            page.display(),
+            outcome.figures.len(),
+            outcome.recordings.len(),
+            json.display()
         );
     }
-    let per_core = ds.seconds() / ds.wall_seconds / ds.threads.max(1) as f64;
-    println!(
-        "{} files, {:.1} min of demonstration, {:.1} MB, {} corrections; {:.1} s wall on {} threads = {:.0}x real time ({:.0}x per thread)",
-        ds.files.len(),
-        ds.seconds() / 60.0,
-        ds.bytes() as f64 / 1e6,
-        ds.corrections(),
-        ds.wall_seconds,
-        ds.threads,
-        ds.seconds() / ds.wall_seconds,
-        per_core
-    );
     Ok(())
+}
+
+/// Escapes text for HTML.
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+/// A relative path as a URL path (forward slashes).
+fn href(p: &std::path::Path) -> String {
+    p.components().map(|c| c.as_os_str().to_string_lossy().to_string()).collect::<Vec<_>>().join("/")
+}
+
+/// The page: the stages and their times, each stage's printed report, the figures, the recordings.
+fn html(o: &Outcome) -> Result<String, std::fmt::Error> {
+    let mut h = String::new();
+    writeln!(h, "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>slhap pipeline report</title>")?;
+    writeln!(
+        h,
+        "<style>body{{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em}}pre{{background:#f6f6f6;padding:.8em;overflow-x:auto}}figure{{margin:1.5em 0}}img{{max-width:100%;border:1px solid #ddd}}td,th{{padding:.2em .8em;text-align:left}}</style>\n</head>\n<body>"
+    )?;
+    writeln!(h, "<h1>slhap pipeline report</h1>")?;
+    writeln!(h, "<h2>Stages</h2>\n<table>\n<tr><th>stage</th><th>seconds</th></tr>")?;
+    for (name, secs) in &o.stages {
+        writeln!(h, "<tr><td>{}</td><td>{secs:.2}</td></tr>", escape(name))?;
+    }
+    writeln!(h, "</table>")?;
+    for s in &o.sections {
+        writeln!(h, "<h2>{}</h2>\n<pre>{}</pre>", escape(&s.title), escape(&s.text))?;
+    }
+    writeln!(h, "<h2>Figures</h2>")?;
+    for f in &o.figures {
+        let src = escape(&href(&f.file));
+        writeln!(
+            h,
+            "<figure><a href=\"{src}\"><img src=\"{src}\" alt=\"{0}\"></a><figcaption>{0}</figcaption></figure>",
+            escape(&f.caption)
+        )?;
+    }
+    writeln!(h, "<h2>Recordings</h2>\n<p>MCAP files; open them in Foxglove.</p>\n<ul>")?;
+    for r in &o.recordings {
+        let link = escape(&href(r));
+        writeln!(h, "<li><a href=\"{link}\">{link}</a></li>")?;
+    }
+    writeln!(h, "</ul>\n</body>\n</html>")?;
+    Ok(h)
 }

@@ -6,6 +6,7 @@ use crate::UsageError;
 use clap::Args;
 use slhap_learning::hierarchy::study::{POPULATION_LABEL, StudyConfig, StudyResult, run_study};
 use slhap_learning::hierarchy::{Condition, HypothesisTest, TireRotation};
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// Arguments of `slhap study`.
@@ -41,40 +42,48 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
         ))
         .into());
     }
-    let task = TireRotation::four_hub_car();
     let config = StudyConfig { teachers: a.teachers, no_suggestions, seed: a.seed, ..StudyConfig::default() };
     let t = std::time::Instant::now();
-    let r = run_study(&task, &config)?;
+    let r = run_study(&TireRotation::four_hub_car(), &config)?;
     let seconds = t.elapsed().as_secs_f64();
     crate::plots::study::draw(&r, &a.plot)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
     } else {
-        print_study(&r);
+        print!("{}", study_text(&r)?);
         println!("\nFig. 3 ({POPULATION_LABEL}): {}", a.plot.display());
         println!("{} sessions in {seconds:.2} s", r.teachers.len());
     }
     Ok(())
 }
 
-/// Prints the measures and the hypothesis tests.
-pub fn print_study(r: &StudyResult) {
-    println!(
+/// The study with the default 32 teachers (15 No-Suggestions) under `seed`, as `slhap study --seed`.
+pub fn default_study(seed: u64) -> anyhow::Result<StudyResult> {
+    Ok(run_study(&TireRotation::four_hub_car(), &StudyConfig { teachers: 32, no_suggestions: 15, seed, ..StudyConfig::default() })?)
+}
+
+/// The measures and the hypothesis tests, as printed.
+pub fn study_text(r: &StudyResult) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    writeln!(
+        out,
         "Hierarchy study with {} {} (seed {}): tire rotation on the four-hub car, measures of seed 000 sec. 4.2.1",
         r.teachers.len(),
         r.population,
         r.config.seed
-    );
-    println!(
+    )?;
+    writeln!(
+        out,
         "\n{:<16} {:>9} {:>9} {:>18} {:>18} {:>18}",
         "condition", "teachers", "correct", "effort (commands)", "quality (tasks)", "efficiency"
-    );
+    )?;
     for c in &r.conditions {
         let name = match c.condition {
             Condition::NoSuggestions => "No-Suggestions",
             Condition::Suggestions => "Suggestions",
         };
-        println!(
+        writeln!(
+            out,
             "{:<16} {:>9} {:>9} {:>18} {:>18} {:>18}",
             name,
             c.teachers,
@@ -82,20 +91,23 @@ pub fn print_study(r: &StudyResult) {
             format!("{:.1} ± {:.1}", c.effort.mean, c.effort.sd),
             format!("{:.1} ± {:.1}", c.quality.mean, c.quality.sd),
             format!("{:.3} ± {:.3}", c.efficiency.mean, c.efficiency.sd)
-        );
+        )?;
     }
-    println!("\nHypotheses ({}):", r.population);
+    writeln!(out, "\nHypotheses ({}):", r.population)?;
     for h in &r.hypotheses {
         let verdict = if h.supported { "supported" } else { "not supported" };
         match &h.test {
-            HypothesisTest::Welch(w) => println!(
+            HypothesisTest::Welch(w) => writeln!(
+                out,
                 "  {} {verdict}: Welch's t = {:.2}, df = {:.1}, p = {:.2e} (No-Suggestions {:.2}, Suggestions {:.2})\n     {}",
                 h.id, w.t, w.df, w.p_two_sided, w.mean_a, w.mean_b, h.statement
-            ),
-            HypothesisTest::Regressions { effort, quality } => println!(
+            )?,
+            HypothesisTest::Regressions { effort, quality } => writeln!(
+                out,
                 "  {} {verdict}: effort = {:.2} {:+.2}·accepted (p = {:.2e}), quality = {:.2} {:+.2}·accepted (p = {:.2e}), n = {}\n     {}",
                 h.id, effort.intercept, effort.slope, effort.p, quality.intercept, quality.slope, quality.p, effort.n, h.statement
-            ),
+            )?,
         }
     }
+    Ok(out)
 }

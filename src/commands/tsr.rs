@@ -9,6 +9,7 @@ use rayon::prelude::*;
 use slhap_learning::plan::Variant as PlanVariant;
 use slhap_learning::tsr::LearnParams;
 use slhap_sim::task::Primitive;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
 /// Arguments shared by the TSR commands: where the demonstrations come from.
@@ -262,39 +263,46 @@ pub fn table1(
 }
 
 /// Prints Table 1.
-pub fn print_table1(cells: &[Cell], timings: &[(String, f64)], title: &str) {
+pub fn table1_text(cells: &[Cell], timings: &[(String, f64)], title: &str) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
     if !title.is_empty() {
-        println!("{title}");
+        writeln!(out, "{title}")?;
     }
     let prims: Vec<String> =
         TSR_PRIMITIVES.iter().map(|p| p.name().to_string()).filter(|p| cells.iter().any(|c| &c.primitive == p)).collect();
-    print!("{:<21}", "planner");
+    write!(out, "{:<21}", "planner")?;
     for p in &prims {
-        print!(" {:>18}", p);
+        write!(out, " {:>18}", p)?;
     }
-    println!();
+    writeln!(out)?;
     for v in PlanVariant::ALL.into_iter().filter(|v| cells.iter().any(|c| c.variant == variant_name(*v))) {
-        print!("{:<21}", variant_name(v));
+        write!(out, "{:<21}", variant_name(v))?;
         for p in &prims {
             if let Some(c) = cells.iter().find(|c| &c.primitive == p && c.variant == variant_name(v)) {
-                print!(" {:>18}", format!("{}/{} {:.2}s", c.successes, c.trials, c.median_seconds));
+                write!(out, " {:>18}", format!("{}/{} {:.2}s", c.successes, c.trials, c.median_seconds))?;
             }
         }
-        println!();
+        writeln!(out)?;
     }
-    println!(
+    writeln!(
+        out,
         "(successes/trials, median wall time of a trial; a success is re-checked every 0.2 mm and 0.5° with no penetration over 0.1 mm)"
-    );
+    )?;
     let worst = cells.iter().map(|c| c.worst_recheck_depth).fold(0.0, f64::max);
-    println!("deepest penetration on any successful path: {:.3} mm", worst * 1e3);
+    writeln!(out, "deepest penetration on any successful path: {:.3} mm", worst * 1e3)?;
     for (p, s) in timings {
-        println!("TSR learning of {p}: {s:.2} s");
+        writeln!(out, "TSR learning of {p}: {s:.2} s")?;
     }
     for c in cells {
         if c.successes > 0 || c.variant.starts_with("CBiRRT") {
-            println!("  {:<8} {:<20} median {:.3} s, 90th percentile {:.3} s", c.primitive, c.variant, c.median_seconds, c.p90_seconds);
+            writeln!(
+                out,
+                "  {:<8} {:<20} median {:.3} s, 90th percentile {:.3} s",
+                c.primitive, c.variant, c.median_seconds, c.p90_seconds
+            )?;
         }
     }
+    Ok(out)
 }
 
 /// Parses `--perturb`.
@@ -333,6 +341,6 @@ pub fn run_bench(a: PlanBenchArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     let title = format!("Table 1: {} trials, {} s limit, scene perturbation: {}", a.trials, a.time_limit, a.perturb);
-    print_table1(&cells, &timings, &title);
+    print!("{}", table1_text(&cells, &timings, &title)?);
     Ok(())
 }

@@ -12,6 +12,7 @@ use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
 use slhap_sim::task::Primitive;
+use std::fmt::Write as _;
 
 /// Arguments of `slhap validate`.
 #[derive(Args)]
@@ -106,54 +107,62 @@ pub fn execute(scene: &slhap_sim::Scene, skills: &[Skill], scenes: usize, seed: 
 }
 
 /// Prints the per-primitive table of `summary`.
-pub fn print_summary(summary: &[PrimitiveSummary]) {
-    println!(
-        "{:<12} {:>9} {:>10}  failures   (goal mm: median distance of the object from the learned goal pose)",
+pub fn summary_text(summary: &[PrimitiveSummary]) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    writeln!(
+        out,
+        "{:<12} {:>9} {:>10}  failures   (goal mm: median distance of the object from its goal: the end of its planned path, the lifted or the put-down pose)",
         "primitive", "successes", "goal mm"
-    );
+    )?;
     for s in summary {
         let f: Vec<String> = s.failures.iter().map(|(c, k)| format!("{} {k}", c.name())).collect();
-        println!(
+        writeln!(
+            out,
             "{:<12} {:>9} {:>10}  {}",
             s.primitive,
             format!("{}/{}", s.successes, s.attempted),
             s.median_position_error_mm.map(|e| format!("{e:.2}")).unwrap_or_else(|| "-".into()),
             if f.is_empty() { "-".to_string() } else { f.join(", ") }
-        );
+        )?;
     }
+    Ok(out)
 }
 
 /// Prints each primitive of a run with its verdict, and the ones skipped.
-pub fn print_run(r: &SceneRun) {
+pub fn run_text(r: &SceneRun) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
     for x in &r.results {
         let err = x.position_error_mm.map(|e| format!(", error {e:.2} mm")).unwrap_or_default();
         match x.failure {
-            None => println!("  ok    {} — {}: {}{err}", x.call, x.predicate, x.detail),
-            Some(c) => println!("  FAIL  {} — {} [{}]: {}{err}", x.call, x.predicate, c.name(), x.detail),
+            None => writeln!(out, "  ok    {} — {}: {}{err}", x.call, x.predicate, x.detail)?,
+            Some(c) => writeln!(out, "  FAIL  {} — {} [{}]: {}{err}", x.call, x.predicate, c.name(), x.detail)?,
         }
     }
     for s in &r.skipped {
-        println!("  skip  {s}");
+        writeln!(out, "  skip  {s}")?;
     }
+    Ok(out)
 }
 
 /// Prints an executed command: the robot's narration with each primitive's verdict after it.
-pub fn print_command(c: &crate::validation::command::CommandRun) {
-    println!("command: {} — the robot says and does:", c.command);
+pub fn command_text(c: &crate::validation::command::CommandRun) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    writeln!(out, "command: {} — the robot says and does:", c.command)?;
     for said in &c.narration {
         let indent = "  ".repeat(said.depth + 1);
-        println!("{indent}{}", said.text);
+        writeln!(out, "{indent}{}", said.text)?;
         if let Some(x) = said.result.and_then(|i| c.results.get(i)) {
-            println!("{indent}  -> {} {}: {}", if x.success { "ok  " } else { "FAIL" }, x.predicate, x.detail);
+            writeln!(out, "{indent}  -> {} {}: {}", if x.success { "ok  " } else { "FAIL" }, x.predicate, x.detail)?;
         }
     }
     for s in &c.skipped {
-        println!("  skip  {s}");
+        writeln!(out, "  skip  {s}")?;
     }
-    println!("{} of {} studs with a nut seated ({:.1} s)", c.seated.len(), c.studs, c.wall_seconds);
+    writeln!(out, "{} of {} studs with a nut seated ({:.1} s)", c.seated.len(), c.studs, c.wall_seconds)?;
     if let Some(f) = &c.recording {
-        println!("recorded to {f}");
+        writeln!(out, "recorded to {f}")?;
     }
+    Ok(out)
 }
 
 /// Runs `slhap validate`.
@@ -228,9 +237,9 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
             if p.obstacle { ", box" } else { "" },
             r.wall_seconds
         );
-        print_run(r);
+        print!("{}", run_text(r)?);
     }
-    print_summary(&summary);
+    print!("{}", summary_text(&summary)?);
     for (k, r) in plans.iter().enumerate() {
         let ok = r.results.iter().filter(|x| x.success).count();
         println!(
@@ -239,14 +248,14 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
             r.results.len() + r.skipped.len(),
             r.wall_seconds
         );
-        print_run(r);
+        print!("{}", run_text(r)?);
     }
     if !plans.is_empty() {
         let full = plans.iter().filter(|r| r.skipped.is_empty() && r.results.iter().all(|x| x.success)).count();
         println!("main1 end to end: {full} of {} planner seeds", plans.len());
     }
     if let Some(c) = commands.first() {
-        print_command(c);
+        print!("{}", command_text(c)?);
         let full = commands.iter().filter(|c| c.seated.len() == c.studs).count();
         println!("add three nuts to the right hub: all studs seated in {full} of {} planner seeds", commands.len());
     }
