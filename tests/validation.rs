@@ -52,14 +52,19 @@ fn validate_refuses_bad_arguments() {
 }
 
 #[test]
-fn the_pipeline_runs_from_demonstrations_to_execution() {
-    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("pipeline");
+fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
+    let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("report");
     let _ = std::fs::remove_dir_all(&out_dir);
-    let out = run(&["pipeline", "--users", "2", "--out", out_dir.to_str().unwrap(), "--json"]);
-    assert!(out.status.success(), "slhap pipeline: {}", String::from_utf8_lossy(&out.stderr));
+    // `slhap report` runs the pipeline's stages (the same code as `slhap pipeline`) and draws
+    // every figure.
+    let out = run(&["report", "--users", "2", "--out", out_dir.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "slhap report: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
     let stages: Vec<&str> = v["stages"].as_array().unwrap().iter().map(|s| s[0].as_str().unwrap()).collect();
-    assert_eq!(stages, ["initial state", "demonstrations", "hierarchy", "identification", "TSR planning", "execution", "relevance"]);
+    assert_eq!(
+        stages,
+        ["initial state", "demonstrations", "hierarchy", "identification", "TSR planning", "execution", "relevance", "figures"]
+    );
     // Execution in the default scene and its perturbations, from identified trajectories.
     assert_eq!(v["command"]["results"].as_array().unwrap().len(), 6);
     assert!(out_dir.join("execution/add_three_nuts.mcap").exists());
@@ -68,6 +73,56 @@ fn the_pipeline_runs_from_demonstrations_to_execution() {
     for s in v["execution"].as_array().unwrap() {
         let (ok, n) = (s["successes"].as_u64().unwrap(), s["attempted"].as_u64().unwrap());
         assert!(n >= 1 && ok * 4 >= n * 3, "{}: {ok}/{n}", s["primitive"]);
+    }
+
+    // The page: every figure it shows and every recording it links exists, each SVG parses
+    // as XML with an <svg> root and each PNG decodes to a non-empty image.
+    let page = std::fs::read_to_string(out_dir.join("index.html")).expect("index.html");
+    let figures = v["figures"].as_array().unwrap();
+    let names: Vec<&str> = figures.iter().map(|f| f["file"].as_str().unwrap()).collect();
+    for expected in [
+        "scene.png",
+        "signal.svg",
+        "variants.svg",
+        "motifs_Screw.svg",
+        "tsr_Unhang.svg",
+        "tsr_Screw.svg",
+        "relevance_ndcg.svg",
+        "relevance_grid.svg",
+        "study_fig3.svg",
+        "noise.svg",
+    ] {
+        assert!(names.iter().any(|n| n.ends_with(expected)), "no {expected} among {names:?}");
+    }
+    assert!(names.iter().any(|n| n.ends_with("main1_htn.svg")), "{names:?}");
+    let mut targets: Vec<String> = Vec::new();
+    for attr in ["src=\"", "href=\""] {
+        for part in page.split(attr).skip(1) {
+            targets.push(part.split('"').next().unwrap().to_string());
+        }
+    }
+    for n in &names {
+        assert!(targets.iter().any(|t| t == n), "the page does not show {n}");
+    }
+    assert!(targets.iter().any(|t| t == "execution/add_three_nuts.mcap"), "the page does not link the execution");
+    assert!(targets.iter().filter(|t| t.starts_with("dataset/") && t.ends_with(".mcap")).count() >= 8);
+    for t in &targets {
+        let path = out_dir.join(t);
+        let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        if t.ends_with(".svg") {
+            let text = String::from_utf8(bytes).expect("UTF-8 SVG");
+            let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{t}: not valid XML: {e}"));
+            assert_eq!(doc.root_element().tag_name().name(), "svg", "{t}");
+            assert!(doc.descendants().count() > 20, "{t}: an almost empty SVG");
+        } else if t.ends_with(".png") {
+            let mut reader = png::Decoder::new(std::io::Cursor::new(bytes)).read_info().unwrap_or_else(|e| panic!("{t}: {e}"));
+            let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+            let info = reader.next_frame(&mut buf).unwrap_or_else(|e| panic!("{t}: {e}"));
+            assert!(info.width >= 320 && info.height >= 240, "{t}: {}x{}", info.width, info.height);
+            assert!(buf.iter().any(|&b| b != buf[0]), "{t}: a blank image");
+        } else if t.ends_with(".mcap") {
+            assert!(bytes.starts_with(b"\x89MCAP0\r\n"), "{t}: not an MCAP file");
+        }
     }
 }
 
@@ -138,25 +193,42 @@ fn add_three_nuts_to_the_right_hub_is_executed_and_recorded() {
 }
 
 #[test]
-fn main1_starts_with_the_wheel_picked_up_and_hung_by_the_youbot() {
-    // The youBot picks the wheel up by its knob and hangs it on the left hub with the Hang
-    // chain learned from identified demonstrations; the physics judges both. (The rest of
-    // main1 does not run yet: the first Screw onto a stud through the hung wheel finds no
-    // base pose whose fingers clear the wheel's ring; the test pins that it is reported.)
-    let out = run(&["validate", "--main1", "1", "--json"]);
+fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
+    // The youBot picks the wheel up by its knob, hangs it on the left hub with the Hang chain
+    // learned from identified demonstrations, screws a nut on through the wheel and off again,
+    // puts it down and unhangs the wheel; the physics judges each. Planner seed 2 goes on to
+    // the right hub and back to the table: main1 end to end. (Seeds 0 and 1 fail the second
+    // Hang: the wheel turns in the hold on the way down and sits on the stud tips; the test
+    // pins that it is reported as a contact failure.)
+    let out = run(&["validate", "--main1", "3", "--json"]);
     assert!(out.status.success(), "slhap validate: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
-    let r = &v["main1"][0];
-    let results = r["results"].as_array().unwrap();
-    assert!(results.len() >= 2, "{r}");
-    assert_eq!(results[0]["call"], "PickUpTire(tire, table)");
-    assert_eq!(results[0]["success"], true, "{}", results[0]);
-    assert_eq!(results[1]["call"], "Hang(tire, left hub)");
-    assert_eq!(results[1]["success"], true, "{}", results[1]);
-    assert!(results[1]["detail"].as_str().unwrap().contains("3 of 3 studs through holes"), "{}", results[1]);
-    let attempted = results.len() + r["skipped"].as_array().unwrap().len();
-    assert_eq!(attempted, 14);
-    for x in results.iter().filter(|x| x["success"] == false) {
-        assert!(!x["failure"].is_null() && !x["predicate"].as_str().unwrap().is_empty(), "{x}");
+    let plans = v["main1"].as_array().unwrap();
+    assert_eq!(plans.len(), 3);
+    let first = [
+        "PickUpTire(tire, table)",
+        "Hang(tire, left hub)",
+        "PickUpNut(nut 1, table)",
+        "Screw(nut 1, left hub stud 1)",
+        "Unscrew(nut 1, left hub stud 1)",
+        "PutDownNut(nut 1, table)",
+        "Unhang(tire, left hub)",
+    ];
+    for r in plans {
+        let results = r["results"].as_array().unwrap();
+        assert!(results.len() >= first.len(), "{r}");
+        for (x, call) in results.iter().zip(first) {
+            assert_eq!(x["call"], call);
+            assert_eq!(x["success"], true, "{x}");
+        }
+        assert!(results[1]["detail"].as_str().unwrap().contains("3 of 3 studs through holes"), "{}", results[1]);
+        assert!(results[3]["detail"].as_str().unwrap().contains("above the wheel"), "{}", results[3]);
+        let attempted = results.len() + r["skipped"].as_array().unwrap().len();
+        assert_eq!(attempted, 14);
+        for x in results.iter().filter(|x| x["success"] == false) {
+            assert!(!x["failure"].is_null() && !x["predicate"].as_str().unwrap().is_empty(), "{x}");
+        }
     }
+    let whole = plans.iter().filter(|r| r["results"].as_array().unwrap().iter().filter(|x| x["success"] == true).count() == 14).count();
+    assert!(whole >= 1, "main1 end to end in none of 3 planner seeds");
 }

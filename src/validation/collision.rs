@@ -69,6 +69,9 @@ pub struct RobotChecker {
     held: Option<(CollisionScene, Isometry3<f64>)>,
     fingers: [f64; 2],
     names: Vec<String>,
+    /// The links below arm joint 5 (the hand), as indices into `links`, with their poses in
+    /// the fingertip frame.
+    hand: Vec<(usize, Isometry3<f64>)>,
 }
 
 impl RobotChecker {
@@ -92,7 +95,16 @@ impl RobotChecker {
             None => None,
         };
         let names = world.scene().objects.iter().map(|o| o.name.clone()).collect();
-        Ok(RobotChecker { model: bot.model.clone(), links, held, fingers: bot.state().fingers, names })
+        let model = &bot.model;
+        let fingers = bot.state().fingers;
+        let poses = model.link_poses(&BasePose::new(0.0, 0.0, 0.0), &bot.state().arm, fingers);
+        let hand = links
+            .iter()
+            .enumerate()
+            .filter(|(_, (ti, _))| model.tree.is_below(*ti, model.arm[4]))
+            .map(|(k, (ti, _))| (k, poses[model.tip].inverse() * poses[*ti]))
+            .collect();
+        Ok(RobotChecker { model: model.clone(), links, held, fingers, names, hand })
     }
 
     fn owner(&self, h: &slhap_sim::query::Hit) -> String {
@@ -117,6 +129,18 @@ impl RobotChecker {
             }
         }
         None
+    }
+
+    /// The first collision of the hand (the links below arm joint 5: wrist, palm, fingers) with
+    /// the fingertip at `tip`, whatever the rest of the arm does: a necessary condition for
+    /// a configuration with that fingertip pose to be free, at a fraction of the IK's cost.
+    pub fn hand_collision(&self, tip: &Isometry3<f64>) -> Option<String> {
+        self.hand.iter().find_map(|(k, rel)| {
+            let (ti, scene) = &self.links[*k];
+            scene
+                .collision(&(tip * rel))
+                .map(|h| format!("{} in {} by {:.1} mm", self.model.tree.links[*ti].name, self.owner(&h), h.depth * 1e3))
+        })
     }
 
     /// Whether configuration `c` is collision-free.

@@ -6,10 +6,10 @@
 use super::collision::RobotChecker;
 use super::execute::{gripper, reference, track_arm, transition};
 use super::grasp::{APPROACH, close_on, heading, knob_grasps, nut_grasps, raised};
-use super::reach::{JointPath, densify, line, place_base, solve_path};
+use super::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
 use super::verdict::{Failure, FailureClass, PrimitiveResult};
 use crate::primitive_tsr as pt;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Translation3, Vector3};
 use slhap_learning::plan::{BridgeParams, PlannerParams, Variant as PlanVariant, plan_variant};
 use slhap_learning::tsr::LearnedTsr;
 use slhap_sim::ObjectId;
@@ -100,16 +100,20 @@ impl Execution {
         let mut placed = place_base(model, &checker, &along, &tips, if spin_free { 0 } else { usize::MAX }, &now);
         if spin_free && placed.is_err() {
             // A nut that turns freely: the IK's own choice of the turn about the axis can put a
-            // finger into something beside the stud (a hung wheel's ring); try the whole
-            // orientation at fixed turns of the nut about its axis instead.
-            for k in 1..SPIN_STEPS {
-                let phi = k as f64 * std::f64::consts::TAU / SPIN_STEPS as f64;
+            // finger into something beside the stud (a hung wheel's ring is 2-6 mm from the
+            // fingers when they close across the radius); try the whole orientation at fixed
+            // turns of the nut about its axis instead, those with the most room first.
+            let spins = free_spins(&along, objects, grasp);
+            for phi in spins {
                 let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi);
                 let turned: Vec<Isometry3<f64>> =
                     objects.iter().map(|o| Isometry3::from_parts(o.translation, o.rotation * r) * grasp.inverse()).collect();
-                if let Ok(p) = place_base(model, &checker, &along, &turned, usize::MAX, &now) {
-                    placed = Ok(p);
-                    break;
+                match place_base(model, &checker, &along, &turned, usize::MAX, &now) {
+                    Ok(p) => {
+                        placed = Ok(p);
+                        break;
+                    }
+                    Err(e) => placed = Err(e),
                 }
             }
         }
@@ -153,12 +157,12 @@ impl Execution {
         Ok(self.model()?.tip_pose(&c.base, &c.arm))
     }
 
-    /// Opens the gripper and retreats straight up.
-    fn release_and_retreat(&mut self) -> Result<(), Failure> {
+    /// Opens the gripper and retreats straight up by `by`.
+    fn release_and_retreat(&mut self, by: f64) -> Result<(), Failure> {
         gripper(&mut self.world, false)?;
         self.held = None;
         let tip = self.commanded_tip()?;
-        self.continue_path(&line(&tip, &raised(&tip, APPROACH)))?;
+        self.continue_path(&line(&tip, &raised(&tip, by)))?;
         Ok(())
     }
 
@@ -198,6 +202,12 @@ impl Execution {
         for g in grasps {
             let grasp = g.inverse() * pose;
             let mut tips = line(&raised(&g, approach), &g);
+            // The hand alone collides on the way down (a wheel's ring beside the nut): no base
+            // pose or arm shape helps.
+            if let Some(hit) = tips.iter().step_by(PATH_CHECK_EVERY).chain(tips.last()).find_map(|t| along.hand_collision(t)) {
+                last = Some(Failure::new(FailureClass::Ik, format!("the grasp's descent collides ({hit})")));
+                continue;
+            }
             let descent = tips.len();
             tips.extend(after(&grasp));
             let t = std::time::Instant::now();
@@ -308,17 +318,26 @@ impl Execution {
                 let is_nut = matches!(call.primitive, Primitive::Screw | Primitive::Unscrew);
                 let inserting = matches!(call.primitive, Primitive::Screw | Primitive::Hang);
                 let l = learned.transformed(&self.world.object_pose(reference));
-                let dense = densify(&self.object_path(object, &l)?);
+                let planned = self.object_path(object, &l)?;
+                let dense = match (is_nut, &self.world.scene().get(reference).shape) {
+                    (true, slhap_sim::scene::ShapeSpec::Stud { length, .. }) => {
+                        densify(&along_axis(&planned, &self.world.object_pose(reference), *length, inserting))
+                    }
+                    _ => densify(&planned),
+                };
                 // A nut's path starts at the demonstrated pose above the stud; a wheel's top
                 // part is left to the transition (see [`REACH_TOP`]).
                 let cut = |grasp: &Isometry3<f64>| if is_nut { &dense[..] } else { within_reach(&dense, grasp) };
+                let end;
                 if inserting {
                     let grasp = self.held_grasp(object, call.primitive.name())?;
+                    end = cut(&grasp).last().copied();
                     self.run_object_path(object, cut(&grasp), &grasp, is_nut)?;
-                    self.release_and_retreat()?;
+                    self.release_and_retreat(APPROACH)?;
                 } else {
                     let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
                     let grasp = if is_nut { self.grasp_nut(object, after)? } else { self.grasp_tire(object, after)? };
+                    end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
                     self.continue_path(&densify(&tips))?;
@@ -336,14 +355,19 @@ impl Execution {
                     let held = self.world.held(object)?;
                     (!on.holds && held.holds, format!("{word}: {}; {}", on.detail, held.detail))
                 };
-                Ok(Outcome { holds, predicate: predicate_name(call), detail, errors: Some(errors(&now, &l.goal)) })
+                let end = end.unwrap_or(l.goal);
+                Ok(Outcome { holds, predicate: predicate_name(call), detail, errors: Some(errors(&now, &end)) })
             }
             Primitive::PutDownNut | Primitive::PutDownTire => {
                 let place = place.copied().ok_or_else(|| Failure::new(FailureClass::Ik, "no put-down pose"))?;
                 let grasp = self.held_grasp(object, call.primitive.name())?;
                 let at = raised(&place, RELEASE_HEIGHT);
-                self.run_object_path(object, &line(&raised(&at, APPROACH), &at), &grasp, call.primitive == Primitive::PutDownNut)?;
-                self.release_and_retreat()?;
+                // The wheel goes down onto the table as it came up: its knob is at the edge
+                // of what the arm reaches from beside the table (see [`TIRE_LIFT`]).
+                let nut = call.primitive == Primitive::PutDownNut;
+                let approach = if nut { APPROACH } else { TIRE_APPROACH };
+                self.run_object_path(object, &line(&raised(&at, approach), &at), &grasp, nut)?;
+                self.release_and_retreat(approach)?;
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);
                 let resting = self.world.resting_on(object, reference)?;
@@ -358,8 +382,36 @@ impl Execution {
     }
 }
 
-/// Turns of a nut about its axis tried when the IK's free choice collides.
-pub const SPIN_STEPS: usize = 12;
+/// Turns of a nut about its axis considered when the IK's free choice collides (5° apart).
+pub const SPIN_STEPS: usize = 72;
+/// At most this many of them are tried with the IK.
+pub const SPIN_TRIES: usize = 12;
+
+/// Turns of the nut about its axis (of [`SPIN_STEPS`]) with which the hand is free of the scene
+/// under `checker` at every [`PATH_CHECK_EVERY`]th pose of `objects` held at `grasp`, at most
+/// [`SPIN_TRIES`] of them: those farthest from a turn whose hand collides first (the middle of
+/// the free arcs), evenly spread if none collides.
+fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isometry3<f64>) -> Vec<f64> {
+    let turn = |k: usize| k as f64 * std::f64::consts::TAU / SPIN_STEPS as f64;
+    let free: Vec<bool> = (0..SPIN_STEPS)
+        .map(|k| {
+            let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn(k));
+            objects
+                .iter()
+                .step_by(PATH_CHECK_EVERY)
+                .chain(objects.last())
+                .all(|o| checker.hand_collision(&(Isometry3::from_parts(o.translation, o.rotation * r) * grasp.inverse())).is_none())
+        })
+        .collect();
+    // Steps to the nearest colliding turn, around the circle.
+    let room = |k: usize| (0..SPIN_STEPS / 2 + 1).find(|&d| !free[(k + d) % SPIN_STEPS] || !free[(k + SPIN_STEPS - d) % SPIN_STEPS]);
+    let mut ks: Vec<(usize, usize)> = (0..SPIN_STEPS).filter(|&k| free[k]).map(|k| (k, room(k).unwrap_or(SPIN_STEPS))).collect();
+    if ks.len() == SPIN_STEPS {
+        return (0..SPIN_TRIES).map(|i| turn(i * SPIN_STEPS / SPIN_TRIES)).collect();
+    }
+    ks.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
+    ks.into_iter().take(SPIN_TRIES).map(|(k, _)| turn(k)).collect()
+}
 
 /// Highest fingertip a wheel path is followed to (m): above it a 5-joint arm pointing down
 /// reaches too little, and the learned chains are unconstrained there anyway (the wheel is
@@ -374,6 +426,46 @@ fn within_reach<'a>(objects: &'a [Isometry3<f64>], grasp: &Isometry3<f64>) -> &'
         (Some(a), Some(b)) => &objects[a..=b],
         _ => objects,
     }
+}
+
+/// Height above a stud's tip below which a nut path is kept as planned (m).
+pub const ENTRY: f64 = 0.003;
+
+/// A nut path (`inserting`: onto the stud at `stud` with `length` out of the flange; else off
+/// it) with its free part above the stud's tip replaced by a straight line along the stud's
+/// axis, [`APPROACH`] long, from where the path enters the tip (or to where it leaves it): CBiRRT
+/// plans the nut alone, and up there its path wanders where the fingers around the nut hit
+/// what stands beside the stud (a hung wheel's ring, 2–6 mm from them). The part through
+/// the passage is kept as planned but for the nut's free turn about its axis, held at one
+/// value; a path that never rises above the tip is kept whole.
+fn along_axis(path: &[Isometry3<f64>], stud: &Isometry3<f64>, length: f64, inserting: bool) -> Vec<Isometry3<f64>> {
+    let mut p: Vec<Isometry3<f64>> = path.to_vec();
+    if !inserting {
+        p.reverse();
+    }
+    let above = |o: &Isometry3<f64>| (stud.inverse() * o).translation.z > length + ENTRY;
+    let Some(last_above) = p.iter().rposition(above) else {
+        return path.to_vec();
+    };
+    if last_above + 1 >= p.len() {
+        return path.to_vec();
+    }
+    // The nut's turn about its axis is free on the round post, and CBiRRT lets it wander; one
+    // turn for the whole path keeps the fingers at one heading, which the caller picks.
+    let yaw = p[last_above + 1].rotation.euler_angles().2;
+    let untwisted = |o: &Isometry3<f64>| {
+        let tilt = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &(o.rotation * Vector3::z())).unwrap_or_default();
+        Isometry3::from_parts(o.translation, tilt * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw))
+    };
+    let entry = untwisted(&p[last_above + 1]);
+    let top =
+        Isometry3::from_parts(Translation3::from(entry.translation.vector + stud.rotation * (Vector3::z() * APPROACH)), entry.rotation);
+    let mut out = vec![top];
+    out.extend(p[last_above + 1..].iter().map(untwisted));
+    if !inserting {
+        out.reverse();
+    }
+    out
 }
 
 /// Position error (m) and axis angle (rad) of `pose` from `want`: only the axis direction
