@@ -68,6 +68,9 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     // Execution in the default scene and its perturbations, from identified trajectories.
     assert_eq!(v["command"]["results"].as_array().unwrap().len(), 6);
     assert!(out_dir.join("execution/add_three_nuts.mcap").exists());
+    let main1 = v["main1"]["results"].as_array().unwrap();
+    assert_eq!(main1.len() + v["main1"]["skipped"].as_array().unwrap().len(), 14);
+    assert!(main1.len() >= 7, "{}", v["main1"]);
     let runs = v["execution_runs"].as_array().unwrap();
     assert_eq!(runs.len(), 4);
     for s in v["execution"].as_array().unwrap() {
@@ -196,15 +199,13 @@ fn add_three_nuts_to_the_right_hub_is_executed_and_recorded() {
 fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
     // The youBot picks the wheel up by its knob, hangs it on the left hub with the Hang chain
     // learned from identified demonstrations, screws a nut on through the wheel and off again,
-    // puts it down and unhangs the wheel; the physics judges each. Planner seed 2 goes on to
-    // the right hub and back to the table: main1 end to end. (Seeds 0 and 1 fail the second
-    // Hang: the wheel turns in the hold on the way down and sits on the stud tips; the test
-    // pins that it is reported as a contact failure.)
-    let out = run(&["validate", "--main1", "3", "--json"]);
+    // puts it down, unhangs the wheel, does the same on the right hub and puts the wheel back
+    // on the table: main1 end to end, each primitive judged by the physics.
+    let out = run(&["validate", "--main1", "10", "--json"]);
     assert!(out.status.success(), "slhap validate: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
     let plans = v["main1"].as_array().unwrap();
-    assert_eq!(plans.len(), 3);
+    assert_eq!(plans.len(), 10);
     let first = [
         "PickUpTire(tire, table)",
         "Hang(tire, left hub)",
@@ -214,7 +215,7 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
         "PutDownNut(nut 1, table)",
         "Unhang(tire, left hub)",
     ];
-    for r in plans {
+    for r in &plans[..3] {
         let results = r["results"].as_array().unwrap();
         assert!(results.len() >= first.len(), "{r}");
         for (x, call) in results.iter().zip(first) {
@@ -223,12 +224,17 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
         }
         assert!(results[1]["detail"].as_str().unwrap().contains("3 of 3 studs through holes"), "{}", results[1]);
         assert!(results[3]["detail"].as_str().unwrap().contains("above the wheel"), "{}", results[3]);
-        let attempted = results.len() + r["skipped"].as_array().unwrap().len();
-        assert_eq!(attempted, 14);
-        for x in results.iter().filter(|x| x["success"] == false) {
-            assert!(!x["failure"].is_null() && !x["predicate"].as_str().unwrap().is_empty(), "{x}");
+    }
+    // Every primitive is judged and logged; a failure carries its class.
+    for r in plans {
+        let results = r["results"].as_array().unwrap();
+        assert_eq!(results.len() + r["skipped"].as_array().unwrap().len(), 14);
+        for x in results {
+            assert!(!x["predicate"].as_str().unwrap().is_empty(), "{x}");
+            assert_eq!(x["success"].as_bool().unwrap(), x["failure"].is_null(), "{x}");
         }
     }
     let whole = plans.iter().filter(|r| r["results"].as_array().unwrap().iter().filter(|x| x["success"] == true).count() == 14).count();
-    assert!(whole >= 1, "main1 end to end in none of 3 planner seeds");
+    println!("main1 end to end in {whole} of 10 planner seeds");
+    assert!(whole >= 9, "main1 end to end in only {whole} of 10 planner seeds");
 }

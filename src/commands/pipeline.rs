@@ -325,12 +325,22 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
         Some(&episode),
     )?;
     recordings.push(rel(&episode));
+    // The plan main1, every primitive with the skills learned above.
+    let main1_run = crate::validation::scenario::run_plan(&scene, &Plan::builtin("main1")?, &skills, a.seed)?;
     stages.push(("execution".into(), t.elapsed().as_secs_f64()));
     sections.push(
         format!(
-            "execution (the youBot executes PickUpNut, Screw, Unscrew, PutDownNut learned from user 1's identified trajectories; default scene and {PIPELINE_PERTURBED} perturbed)"
+            "execution (the youBot executes PickUpNut, Screw, Unscrew, PutDownNut learned from user 1's identified trajectories in the default scene and {PIPELINE_PERTURBED} perturbed ones, the taught command and the plan main1)"
         ),
-        crate::commands::validate::summary_text(&execution)? + &crate::commands::validate::command_text(&command)?,
+        crate::commands::validate::summary_text(&execution)?
+            + &crate::commands::validate::command_text(&command)?
+            + &format!(
+                "main1: {} of {} primitives succeeded ({:.1} s)\n",
+                main1_run.results.iter().filter(|r| r.success).count(),
+                main1_run.results.len() + main1_run.skipped.len(),
+                main1_run.wall_seconds
+            )
+            + &crate::commands::validate::run_text(&main1_run)?,
     );
 
     // Relevance templates (seed 002): the four move experiments with three
@@ -392,7 +402,7 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
         print!("{text}");
     }
     sections.list.push(Section { title: "wall time per stage".into(), text });
-    let json = serde_json::json!({"initial_state": initial, "dataset": ds, "identification": table, "hierarchy": session.htn, "table1": cells, "relevance": relevance, "tsr_learning_seconds": timings, "execution": execution, "execution_runs": runs, "command": command, "stages": stages, "figures": figs.list});
+    let json = serde_json::json!({"initial_state": initial, "dataset": ds, "identification": table, "hierarchy": session.htn, "table1": cells, "relevance": relevance, "tsr_learning_seconds": timings, "execution": execution, "execution_runs": runs, "command": command, "main1": main1_run, "stages": stages, "figures": figs.list});
     Ok(Outcome { sections: sections.list, stages, figures: figs.list, recordings, json })
 }
 

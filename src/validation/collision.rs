@@ -67,11 +67,15 @@ pub struct RobotChecker {
     model: YoubotModel,
     links: Vec<(usize, CollisionScene)>,
     held: Option<(CollisionScene, Isometry3<f64>)>,
+    /// The held object against the robot's base link (tree index, scene in its frame, grasp).
+    held_vs_base: Option<(usize, CollisionScene, Isometry3<f64>)>,
     fingers: [f64; 2],
     names: Vec<String>,
     /// The links below arm joint 5 (the hand), as indices into `links`, with their poses in
     /// the fingertip frame.
     hand: Vec<(usize, Isometry3<f64>)>,
+    /// The arm joints the hand's poses were taken at.
+    hand_arm: [f64; 5],
 }
 
 impl RobotChecker {
@@ -86,6 +90,10 @@ impl RobotChecker {
             exclude.push(h);
         }
         let links = world.youbot_link_scenes(&exclude)?;
+        let held_vs_base = match held {
+            Some(h) => Some(against_base(world, h)?),
+            None => None,
+        };
         let held = match held {
             Some((h, grasp)) => {
                 let mut ex = world.scene().of_kind(ObjectKind::Floor);
@@ -104,7 +112,7 @@ impl RobotChecker {
             .filter(|(_, (ti, _))| model.tree.is_below(*ti, model.arm[4]))
             .map(|(k, (ti, _))| (k, poses[model.tip].inverse() * poses[*ti]))
             .collect();
-        Ok(RobotChecker { model: model.clone(), links, held, fingers, names, hand })
+        Ok(RobotChecker { model: model.clone(), links, held, held_vs_base, fingers, names, hand, hand_arm: bot.state().arm })
     }
 
     fn owner(&self, h: &slhap_sim::query::Hit) -> String {
@@ -128,6 +136,13 @@ impl RobotChecker {
                 return Some(format!("the held object in {} by {:.1} mm", self.owner(&h), h.depth * 1e3));
             }
         }
+        // The robot is not an obstacle of its own links, but a held wheel can come down on the
+        // base's top plate.
+        if let Some((link, base, grasp)) = &self.held_vs_base {
+            if let Some(h) = base.collision(&(poses[*link].inverse() * poses[self.model.tip] * grasp)) {
+                return Some(format!("the held object in {} by {:.1} mm", self.model.tree.links[*link].name, h.depth * 1e3));
+            }
+        }
         None
     }
 
@@ -143,6 +158,25 @@ impl RobotChecker {
         })
     }
 
+    /// The same checker, also checking `held` (an object and its pose in the fingertip frame)
+    /// against the robot's base, though not against the scene.
+    pub fn with_held_against_base(mut self, world: &World, held: (ObjectId, Isometry3<f64>)) -> anyhow::Result<RobotChecker> {
+        self.held_vs_base = Some(against_base(world, held)?);
+        Ok(self)
+    }
+
+    /// As [`RobotChecker::hand_collision`] with each finger at `opening` (m) instead.
+    pub fn hand_collision_open(&self, tip: &Isometry3<f64>, opening: f64) -> Option<String> {
+        let poses = self.model.link_poses(&BasePose::new(0.0, 0.0, 0.0), &self.hand_arm, [opening; 2]);
+        let to_tip = poses[self.model.tip].inverse();
+        self.hand.iter().find_map(|(k, _)| {
+            let (ti, scene) = &self.links[*k];
+            scene
+                .collision(&(tip * to_tip * poses[*ti]))
+                .map(|h| format!("{} in {} by {:.1} mm", self.model.tree.links[*ti].name, self.owner(&h), h.depth * 1e3))
+        })
+    }
+
     /// Whether configuration `c` is collision-free.
     pub fn free(&self, c: &Config) -> bool {
         self.collision(c).is_none()
@@ -154,6 +188,14 @@ impl RobotChecker {
         let n = (a.distance(b) / MOTION_RESOLUTION).ceil().max(1.0) as usize;
         (1..=n).all(|k| self.free(&a.lerp(b, k as f64 / n as f64)))
     }
+}
+
+/// The held object's collision scene against the youBot's base link, with the link's tree index
+/// and the grasp.
+fn against_base(world: &World, (object, grasp): (ObjectId, Isometry3<f64>)) -> anyhow::Result<(usize, CollisionScene, Isometry3<f64>)> {
+    let bot = world.youbot().ok_or(slhap_sim::SimError::NoRobot)?;
+    let base = bot.model.tree.link("base_link").unwrap_or(bot.model.tree.root);
+    Ok((base, world.object_against_link_scene(object, base)?, grasp))
 }
 
 impl Validity<DVector<f64>> for RobotChecker {

@@ -157,11 +157,18 @@ pub fn plan_transition(world: &World, checker: &RobotChecker, from: &Config, to:
 /// Closes (`closed`) or opens the gripper and waits until the fingers stop (at most 1 s).
 pub fn gripper(world: &mut World, closed: bool) -> Result<(), Failure> {
     let open = bot(world)?.model.finger_limits[0].1;
+    set_opening(world, if closed { 0.0 } else { open })
+}
+
+/// Moves each finger to `opening` (m from the palm's centre; 0 closes), releasing any hold
+/// first when opening, and waits until the fingers stop.
+pub fn set_opening(world: &mut World, opening: f64) -> Result<(), Failure> {
+    let closed = opening <= 0.0;
     if !closed {
         world.youbot_release();
         super::grasp::set_grip(world)?;
     }
-    bot_mut(world)?.set_gripper(if closed { 0.0 } else { open });
+    bot_mut(world)?.set_gripper(opening.max(0.0));
     let start = world.time();
     world.step_for(0.05);
     while world.time() - start < 1.0 {

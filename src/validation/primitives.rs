@@ -4,7 +4,7 @@
 //! scene. Each returns the predicate's verdict after a settling time, or a classified failure.
 
 use super::collision::RobotChecker;
-use super::execute::{gripper, reference, track_arm, transition};
+use super::execute::{gripper, reference, set_opening, track_arm, transition};
 use super::grasp::{APPROACH, close_on, heading, knob_grasps, nut_grasps, raised};
 use super::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
 use super::verdict::{Failure, FailureClass, PrimitiveResult};
@@ -30,6 +30,8 @@ pub const TIRE_APPROACH: f64 = 0.02;
 pub const MIN_LIFT: f64 = 0.03;
 /// Height above its place from which a put-down releases a nut (m).
 pub const RELEASE_HEIGHT: f64 = 0.002;
+/// Clearance of each open finger from the nut's flats as it descends on a nut (m).
+pub const NUT_CLEARANCE: f64 = 0.0015;
 /// Wall-clock limit of one CBiRRT object path (s).
 pub const OBJECT_TIME_LIMIT: f64 = 30.0;
 /// Iteration budget of one CBiRRT object path.
@@ -94,16 +96,31 @@ impl Execution {
         let tips: Vec<Isometry3<f64>> = objects.iter().map(|o| o * grasp.inverse()).collect();
         let t = std::time::Instant::now();
         let checker = self.checker()?;
-        let along = self.links_checker(object)?;
+        let along = self
+            .links_checker(object)?
+            .with_held_against_base(&self.world, (object, *grasp))
+            .map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))?;
         let model = self.model()?;
         let now = reference(&self.world)?;
+        let reopen = match &self.world.scene().get(object).shape {
+            slhap_sim::scene::ShapeSpec::Nut(n) => Some(n.across_flats / 2.0 + NUT_CLEARANCE),
+            _ => None,
+        };
         let mut placed = place_base(model, &checker, &along, &tips, if spin_free { 0 } else { usize::MAX }, &now);
+        if let (true, Some(w), Ok(p)) = (spin_free, reopen, &placed) {
+            // The nut is grasped again where this path leaves it: the IK's own turn must leave
+            // room for the fingers to open there.
+            let end = p.config(p.arm.len() - 1);
+            if let Some(hit) = along.hand_collision_open(&model.tip_pose(&end.base, &end.arm), w) {
+                placed = Err(Failure::new(FailureClass::Ik, format!("the fingers could not open at the path's end ({hit})")));
+            }
+        }
         if spin_free && placed.is_err() {
             // A nut that turns freely: the IK's own choice of the turn about the axis can put a
             // finger into something beside the stud (a hung wheel's ring is 2-6 mm from the
             // fingers when they close across the radius); try the whole orientation at fixed
             // turns of the nut about its axis instead, those with the most room first.
-            let spins = free_spins(&along, objects, grasp);
+            let spins = free_spins(&along, objects, grasp, reopen);
             for phi in spins {
                 let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi);
                 let turned: Vec<Isometry3<f64>> =
@@ -194,7 +211,16 @@ impl Execution {
         approach: f64,
         after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>,
     ) -> Result<Isometry3<f64>, Failure> {
-        gripper(&mut self.world, false)?;
+        // Fingers open just clear of a nut's flats (a wheel's ring can stand 2 mm beyond the
+        // fingers closed on a nut); fully open for the knob.
+        let nut_flats = match &self.world.scene().get(object).shape {
+            slhap_sim::scene::ShapeSpec::Nut(n) => Some(n.across_flats),
+            _ => None,
+        };
+        match nut_flats {
+            Some(af) => set_opening(&mut self.world, af / 2.0 + NUT_CLEARANCE)?,
+            None => gripper(&mut self.world, false)?,
+        }
         let pose = self.world.object_pose(object);
         let checker = self.checker()?;
         let along = self.links_checker(object)?;
@@ -390,8 +416,9 @@ pub const SPIN_TRIES: usize = 12;
 /// Turns of the nut about its axis (of [`SPIN_STEPS`]) with which the hand is free of the scene
 /// under `checker` at every [`PATH_CHECK_EVERY`]th pose of `objects` held at `grasp`, at most
 /// [`SPIN_TRIES`] of them: those farthest from a turn whose hand collides first (the middle of
-/// the free arcs), evenly spread if none collides.
-fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isometry3<f64>) -> Vec<f64> {
+/// the free arcs), evenly spread if none collides; those where the fingers opened to `reopen`
+/// at the path's end are free too go first.
+fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isometry3<f64>, reopen: Option<f64>) -> Vec<f64> {
     let turn = |k: usize| k as f64 * std::f64::consts::TAU / SPIN_STEPS as f64;
     let free: Vec<bool> = (0..SPIN_STEPS)
         .map(|k| {
@@ -405,12 +432,22 @@ fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isomet
         .collect();
     // Steps to the nearest colliding turn, around the circle.
     let room = |k: usize| (0..SPIN_STEPS / 2 + 1).find(|&d| !free[(k + d) % SPIN_STEPS] || !free[(k + SPIN_STEPS - d) % SPIN_STEPS]);
-    let mut ks: Vec<(usize, usize)> = (0..SPIN_STEPS).filter(|&k| free[k]).map(|k| (k, room(k).unwrap_or(SPIN_STEPS))).collect();
+    // Whether the fingers opened to `reopen` at the path's end are free too (a nut put on a
+    // stud is grasped there again to take it off).
+    let reopens = |k: usize| match (reopen, objects.last()) {
+        (Some(w), Some(o)) => {
+            let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn(k));
+            checker.hand_collision_open(&(Isometry3::from_parts(o.translation, o.rotation * r) * grasp.inverse()), w).is_none()
+        }
+        _ => true,
+    };
+    let mut ks: Vec<(usize, bool, usize)> =
+        (0..SPIN_STEPS).filter(|&k| free[k]).map(|k| (k, reopens(k), room(k).unwrap_or(SPIN_STEPS))).collect();
     if ks.len() == SPIN_STEPS {
         return (0..SPIN_TRIES).map(|i| turn(i * SPIN_STEPS / SPIN_TRIES)).collect();
     }
-    ks.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(&b.0)));
-    ks.into_iter().take(SPIN_TRIES).map(|(k, _)| turn(k)).collect()
+    ks.sort_by(|a, b| b.1.cmp(&a.1).then(b.2.cmp(&a.2)).then(a.0.cmp(&b.0)));
+    ks.into_iter().take(SPIN_TRIES).map(|(k, _, _)| turn(k)).collect()
 }
 
 /// Highest fingertip a wheel path is followed to (m): above it a 5-joint arm pointing down

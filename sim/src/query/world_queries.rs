@@ -68,6 +68,26 @@ impl World {
         Ok(out)
     }
 
+    /// Object `object`'s shape moving against the youBot link `link` (tree index), the link's
+    /// colliders frozen in the link's own frame: query it with the object's pose in that frame.
+    /// For checking an object the robot holds against the robot's own base.
+    pub fn object_against_link_scene(&self, object: ObjectId, link: usize) -> Result<CollisionScene, SimError> {
+        if object.0 >= self.scene.objects.len() {
+            return Err(SimError::UnknownObject(format!("object id {}", object.0)));
+        }
+        let robot = self.robot.as_ref().ok_or(SimError::NoRobot)?;
+        let mut obstacles = Vec::new();
+        for l in robot.links().iter().filter(|l| l.tree_index == link) {
+            for h in self.physics.bodies[l.body].colliders() {
+                if let Some(c) = self.physics.colliders.get(*h) {
+                    let pose = c.position_wrt_parent().copied().unwrap_or(Pose::IDENTITY);
+                    obstacles.push((pose, c.shared_shape().clone(), Owner::RobotLink(l.tree_index)));
+                }
+            }
+        }
+        Ok(CollisionScene::new(obstacles, self.object_parts(object), DEFAULT_TOLERANCE))
+    }
+
     /// Every collider of the world now, except those whose owner `skip` names.
     fn obstacles(&self, skip: impl Fn(Owner) -> bool) -> Vec<(Pose, SharedShape, Owner)> {
         let mut obstacles = Vec::new();
