@@ -34,8 +34,8 @@ enum Command {
     Render(commands::render::RenderArgs),
     /// Step a scene's physics and print the final poses and the speed.
     Sim(commands::sim::SimArgs),
-    /// The main job: check the default scene, generate and record the
-    /// default dataset, and report each stage.
+    /// The main job: check the default scene, generate and record the default
+    /// dataset, learn from it, execute what was learned, and report each stage.
     Pipeline(commands::pipeline::PipelineArgs),
     /// The pipeline's report as an HTML page in --out, with every figure of
     /// the earlier commands and links to the recordings.
@@ -58,8 +58,9 @@ enum Command {
     /// Table 1 of seed 000: planning the passage primitives with and without
     /// learned TSRs.
     PlanBench(commands::tsr::PlanBenchArgs),
-    /// The youBot executes the learned nut primitives in the scene and in seeded
-    /// perturbations; success per primitive with failure classes.
+    /// The youBot executes the learned nut and wheel primitives in the scene and in seeded
+    /// perturbations, and optionally main1 and a taught command; success per primitive with
+    /// failure classes.
     Validate(commands::validate::ValidateArgs),
     /// The simulated hierarchy-teaching study (seed 000 sec. 4.2) with
     /// simulated teachers: measures, hypotheses 1–4, Fig. 3.

@@ -125,6 +125,8 @@ pub struct Perturbation {
     pub hub_turn: f64,
     /// Put a box obstacle beside it.
     pub obstacle: bool,
+    /// Move the table, with what lies on it, by this much (m) in x and y.
+    pub table_shift: [f64; 2],
 }
 
 /// The planning world of a case: the scene without the robot, its objects
@@ -142,9 +144,17 @@ pub fn planning_world(case: &Case, p: &Perturbation) -> anyhow::Result<(World, I
 
 /// The world of `scene` with perturbation `p` applied to the hub of
 /// `reference` (the reference itself if it is a hub, else its parent):
-/// a box obstacle 20 cm beside the hub, the hub shifted in x and turned.
+/// a box obstacle 20 cm beside the hub, the hub shifted in x and turned; the table moved with
+/// the objects that lie on it.
 pub fn perturbed_world(scene: &Scene, reference: ObjectId, p: &Perturbation) -> anyhow::Result<World> {
     let mut scene = scene.clone();
+    if p.table_shift != [0.0; 2] {
+        let shift = Vector3::new(p.table_shift[0], p.table_shift[1], 0.0);
+        let on: Vec<usize> = scene.of_kind(ObjectKind::Table).into_iter().flat_map(|t| on_table(&scene, t)).collect();
+        for i in on {
+            scene.objects[i].pose.translation.vector += shift;
+        }
+    }
     let hub = match scene.get(reference).kind {
         ObjectKind::Hub => reference,
         _ => scene.get(reference).parent.unwrap_or(reference),
@@ -173,6 +183,23 @@ pub fn perturbed_world(scene: &Scene, reference: ObjectId, p: &Perturbation) -> 
         world.move_fixed_object(hub, &moved)?;
     }
     Ok(world)
+}
+
+/// Table `table` and the loose objects (no parent) whose origin is over its top, as indices.
+fn on_table(scene: &Scene, table: ObjectId) -> Vec<usize> {
+    let t = scene.get(table);
+    let ShapeSpec::Box { size, .. } = t.shape else {
+        return vec![table.0];
+    };
+    let mut out = vec![table.0];
+    for (i, o) in scene.objects.iter().enumerate() {
+        let local = t.pose.inverse() * nalgebra::Point3::from(o.pose.translation.vector);
+        let over = local.x.abs() <= size[0] / 2.0 && local.y.abs() <= size[1] / 2.0 && local.z >= size[2] - 1e-3;
+        if i != table.0 && o.parent.is_none() && o.is_dynamic() && over {
+            out.push(i);
+        }
+    }
+    out
 }
 
 /// Feasibility of the moving object from the sim's queries.

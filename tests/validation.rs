@@ -1,7 +1,8 @@
-//! Issue 9, the part that runs: the youBot executes the nut primitives learned from identified
-//! demonstrations (no ground truth on the path) — PickUpNut, Screw, Unscrew, PutDownNut — in
-//! the default scene and in seeded perturbations of it (hub moved and turned, a box beside
-//! it), and the physics' predicates decide each one.
+//! Issue 9: the youBot executes the primitives learned from identified demonstrations (no
+//! ground truth on the path) — the nut's PickUpNut, Screw, Unscrew, PutDownNut and the wheel's
+//! PickUpTire, Hang, Unhang, PutDownTire — in the default scene and in seeded perturbations of
+//! it (hub moved and turned, a box beside it), the plan main1 and the taught command, and the
+//! physics' predicates decide each one; `slhap report` runs it all and writes the page.
 
 use std::process::{Command, Output};
 
@@ -10,7 +11,7 @@ fn run(args: &[&str]) -> Output {
 }
 
 #[test]
-fn the_youbot_executes_the_learned_nut_primitives_in_perturbed_scenes() {
+fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes() {
     let out = run(&["validate", "--perturb", "3", "--seed", "1", "--json"]);
     assert!(out.status.success(), "slhap validate: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
@@ -31,10 +32,13 @@ fn the_youbot_executes_the_learned_nut_primitives_in_perturbed_scenes() {
             assert_eq!(x["success"].as_bool().unwrap(), x["failure"].is_null(), "{x}");
         }
     }
-    // The unperturbed scene: all four primitives succeed, the nut seated within 1 mm of the
-    // stud's axis (the predicate's own tolerance) and back on the table.
+    // The unperturbed scene: all eight primitives succeed, the nut seated within 1 mm of the
+    // stud's axis (the predicate's own tolerance) and back on the table, the wheel hung on the
+    // hub's three studs and back on the table.
     let first: Vec<bool> = runs[0]["results"].as_array().unwrap().iter().map(|x| x["success"].as_bool().unwrap()).collect();
-    assert_eq!(first, vec![true; 4], "{}", runs[0]);
+    assert_eq!(first, vec![true; 8], "{}", runs[0]);
+    let names: Vec<&str> = v["summary"].as_array().unwrap().iter().map(|s| s["primitive"].as_str().unwrap()).collect();
+    assert_eq!(names, ["PickUpNut", "Screw", "Unscrew", "PutDownNut", "PickUpTire", "Hang", "Unhang", "PutDownTire"]);
     for s in v["summary"].as_array().unwrap() {
         let (ok, n) = (s["successes"].as_u64().unwrap(), s["attempted"].as_u64().unwrap());
         assert!(n >= 1 && ok * 4 >= n * 3, "{}: {ok}/{n}", s["primitive"]);

@@ -330,7 +330,7 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
     stages.push(("execution".into(), t.elapsed().as_secs_f64()));
     sections.push(
         format!(
-            "execution (the youBot executes PickUpNut, Screw, Unscrew, PutDownNut learned from user 1's identified trajectories in the default scene and {PIPELINE_PERTURBED} perturbed ones, the taught command and the plan main1)"
+            "execution (the youBot executes the nut's and the wheel's primitives learned from user 1's identified trajectories in the default scene and {PIPELINE_PERTURBED} perturbed ones, the taught command and the plan main1)"
         ),
         crate::commands::validate::summary_text(&execution)?
             + &crate::commands::validate::command_text(&command)?

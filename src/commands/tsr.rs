@@ -307,7 +307,7 @@ pub fn table1_text(cells: &[Cell], timings: &[(String, f64)], title: &str) -> Re
 
 /// Parses `--perturb`.
 pub fn parse_perturb(s: &str) -> Result<Perturbation, UsageError> {
-    let moved = Perturbation { hub_shift: 0.10, hub_turn: 30f64.to_radians(), obstacle: false };
+    let moved = Perturbation { hub_shift: 0.10, hub_turn: 30f64.to_radians(), ..Perturbation::default() };
     Ok(match s {
         "none" => Perturbation::default(),
         "moved" => moved,

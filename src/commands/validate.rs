@@ -1,12 +1,13 @@
 //! `slhap validate`: the youBot executes the primitives learned from the default dataset's
-//! identified trajectories: the nut episode (PickUpNut, Screw, Unscrew, PutDownNut) in the
-//! scene and in seeded perturbations of it, and optionally the plan main1 and the taught
-//! command "add three nuts to the right hub"; the physics' predicates decide; success per
-//! primitive with the failure classes.
+//! identified trajectories: the nut episode (PickUpNut, Screw, Unscrew, PutDownNut) and the
+//! wheel episode (PickUpTire, Hang, Unhang, PutDownTire) in the scene and in seeded
+//! perturbations of it, and optionally the plan main1 and the taught command "add three nuts
+//! to the right hub"; the physics' predicates decide; success per primitive with the failure
+//! classes.
 
 use crate::UsageError;
 use crate::commands::tsr::CaseArgs;
-use crate::validation::scenario::{SceneRun, Skill, learn_skills, perturbation, run_nut_episode};
+use crate::validation::scenario::{SceneRun, Skill, learn_skills, perturbation, run_nut_episode, run_tire_episode};
 use crate::validation::verdict::FailureClass;
 use clap::Args;
 use rayon::prelude::*;
@@ -23,7 +24,8 @@ pub struct ValidateArgs {
     #[arg(long)]
     scene: Option<String>,
     /// Seeded perturbations to run besides the scene itself (hub moved up to 15 cm and turned
-    /// up to 60°, a box beside it in half of them).
+    /// up to 60°, a box beside it in half of them, the table with the nuts and the wheel moved
+    /// up to 5 cm).
     #[arg(long, default_value_t = 0)]
     perturb: usize,
     /// Seed of the perturbations and the planners.
@@ -66,9 +68,19 @@ pub struct PrimitiveSummary {
 
 /// Summarises the runs per primitive, in execution order.
 pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
-    let order = [Primitive::PickUpNut, Primitive::Screw, Primitive::Unscrew, Primitive::PutDownNut];
+    let order = [
+        Primitive::PickUpNut,
+        Primitive::Screw,
+        Primitive::Unscrew,
+        Primitive::PutDownNut,
+        Primitive::PickUpTire,
+        Primitive::Hang,
+        Primitive::Unhang,
+        Primitive::PutDownTire,
+    ];
     order
         .iter()
+        .filter(|p| runs.iter().flat_map(|r| r.results.iter()).any(|r| r.primitive == p.name()))
         .map(|p| {
             let rs: Vec<_> = runs.iter().flat_map(|r| r.results.iter()).filter(|r| r.primitive == p.name()).collect();
             let mut errs: Vec<f64> = rs.iter().filter(|r| r.success).filter_map(|r| r.position_error_mm).collect();
@@ -90,20 +102,36 @@ pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
 }
 
 /// Executes the nut episode (PickUpNut, Screw, Unscrew, PutDownNut with `skills`' Screw and
-/// Unscrew) in `scenes` scenes: `scene` itself and seeded perturbations of it, in parallel.
+/// Unscrew) and the wheel episode (PickUpTire, Hang, Unhang, PutDownTire) in `scenes` scenes:
+/// `scene` itself and seeded perturbations of it, each episode in its own world, in parallel.
+/// A scene's run lists the nut episode's primitives, then the wheel's.
 pub fn execute(scene: &slhap_sim::Scene, skills: &[Skill], scenes: usize, seed: u64, progress: bool) -> anyhow::Result<Vec<SceneRun>> {
-    let bar = if progress { indicatif::ProgressBar::new(scenes as u64) } else { indicatif::ProgressBar::hidden() };
-    bar.set_style(indicatif::ProgressStyle::with_template("executing {bar:40} {pos}/{len} scenes [{elapsed_precise}]")?);
-    let runs: Vec<anyhow::Result<SceneRun>> = (0..scenes)
+    let bar = if progress { indicatif::ProgressBar::new(2 * scenes as u64) } else { indicatif::ProgressBar::hidden() };
+    bar.set_style(indicatif::ProgressStyle::with_template("executing {bar:40} {pos}/{len} episodes [{elapsed_precise}]")?);
+    let episodes: Vec<anyhow::Result<SceneRun>> = (0..2 * scenes)
         .into_par_iter()
-        .map(|i| {
-            let out = run_nut_episode(scene, skills, i, &perturbation(seed, i), seed.wrapping_add(i as u64));
+        .map(|j| {
+            let (i, wheel) = (j / 2, j % 2 == 1);
+            let (p, s) = (perturbation(seed, i), seed.wrapping_add(i as u64));
+            let out = if wheel { run_tire_episode(scene, skills, i, &p, s) } else { run_nut_episode(scene, skills, i, &p, s) };
             bar.inc(1);
             out
         })
         .collect();
     bar.finish_and_clear();
-    runs.into_iter().collect()
+    let mut runs: Vec<SceneRun> = Vec::new();
+    for e in episodes {
+        let e = e?;
+        match runs.last_mut() {
+            Some(r) if r.index == e.index => {
+                r.results.extend(e.results);
+                r.skipped.extend(e.skipped);
+                r.wall_seconds += e.wall_seconds;
+            }
+            _ => runs.push(e),
+        }
+    }
+    Ok(runs)
 }
 
 /// Prints the per-primitive table of `summary`.
@@ -183,8 +211,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
         return Err(UsageError(format!("--scene {}: the scene has no robot to execute with", scene.file)).into());
     }
     let t = std::time::Instant::now();
-    let wanted: &[Primitive] = if a.main1 > 0 { &crate::primitive_tsr::TSR_PRIMITIVES } else { &[Primitive::Screw, Primitive::Unscrew] };
-    let cases = a.cases.cases(wanted)?;
+    let cases = a.cases.cases(&crate::primitive_tsr::TSR_PRIMITIVES)?;
     let skills = learn_skills(&cases)?;
     let learn_seconds = t.elapsed().as_secs_f64();
     let n = a.perturb + 1;
@@ -230,11 +257,13 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     for r in &runs {
         let p = &r.perturbation;
         println!(
-            "scene {:>3} (hub {:+.3} m, {:+.1}°{}) {:.1} s",
+            "scene {:>3} (hub {:+.3} m, {:+.1}°{}, table {:+.3} m, {:+.3} m) {:.1} s",
             r.index,
             p.hub_shift,
             p.hub_turn.to_degrees(),
             if p.obstacle { ", box" } else { "" },
+            p.table_shift[0],
+            p.table_shift[1],
             r.wall_seconds
         );
         print!("{}", run_text(r)?);

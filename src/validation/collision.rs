@@ -165,6 +165,13 @@ impl RobotChecker {
         Ok(self)
     }
 
+    /// Checks the object of [`RobotChecker::with_held_against_base`] at grasp `grasp` from now on.
+    pub fn set_held_grasp(&mut self, grasp: Isometry3<f64>) {
+        if let Some((_, _, g)) = &mut self.held_vs_base {
+            *g = grasp;
+        }
+    }
+
     /// As [`RobotChecker::hand_collision`] with each finger at `opening` (m) instead.
     pub fn hand_collision_open(&self, tip: &Isometry3<f64>, opening: f64) -> Option<String> {
         let poses = self.model.link_poses(&BasePose::new(0.0, 0.0, 0.0), &self.hand_arm, [opening; 2]);

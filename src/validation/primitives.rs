@@ -47,6 +47,9 @@ pub struct Execution {
     pub seed: u64,
     calls: u64,
     planning: f64,
+    /// The joint path a grasp was placed with, after its descent (arm joints, times from its
+    /// start): the way out if the path re-solved for the measured grasp is not reachable.
+    placed_rest: Option<(Vec<[f64; 5]>, Vec<f64>)>,
 }
 
 /// What a primitive's motion measured, for its result.
@@ -61,7 +64,7 @@ impl Execution {
     /// Starts executing in `world` with planner seed `seed`.
     pub fn new(mut world: World, seed: u64) -> Result<Execution, Failure> {
         super::grasp::set_grip(&mut world)?;
-        Ok(Execution { world, held: None, seed, calls: 0, planning: 0.0 })
+        Ok(Execution { world, held: None, seed, calls: 0, planning: 0.0, placed_rest: None })
     }
 
     fn next_seed(&mut self) -> u64 {
@@ -187,8 +190,26 @@ impl Execution {
     /// `after` (built from the intended grasp) are solved with the descent so the base does
     /// not move between them. Returns the grasp transform and the intended grasp.
     fn grasp_nut(&mut self, nut: ObjectId, after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>) -> Result<Isometry3<f64>, Failure> {
-        let grasps = nut_grasps(&self.world.object_pose(nut), heading(&self.commanded_tip()?));
-        self.grasp_object(nut, grasps, true, APPROACH, after)
+        self.grasp_retrying(APPROACH, |me| {
+            let grasps = nut_grasps(&me.world.object_pose(nut), heading(&me.commanded_tip()?));
+            me.grasp_object(nut, grasps, true, APPROACH, &after)
+        })
+    }
+
+    /// Runs `grasp`; if the fingers closed on nothing or not on the object, opens them,
+    /// retreats `approach` straight up and runs it once more (from the object's pose then).
+    fn grasp_retrying(
+        &mut self,
+        approach: f64,
+        grasp: impl Fn(&mut Self) -> Result<Isometry3<f64>, Failure>,
+    ) -> Result<Isometry3<f64>, Failure> {
+        match grasp(self) {
+            Err(e) if e.class == FailureClass::Grasp => {
+                self.release_and_retreat(approach)?;
+                grasp(self).map_err(|again| Failure::new(again.class, format!("{}; before that, {}", again.message, e.message)))
+            }
+            r => r,
+        }
     }
 
     /// Descends on the wheel's knob from above and closes on it, as [`Execution::grasp_nut`];
@@ -199,8 +220,10 @@ impl Execution {
             slhap_sim::scene::ShapeSpec::Tire(t) => t.clone(),
             _ => return Err(Failure::new(FailureClass::Grasp, "not a wheel")),
         };
-        let grasps = knob_grasps(&self.world.object_pose(tire), &spec, heading(&self.commanded_tip()?));
-        self.grasp_object(tire, grasps, false, TIRE_APPROACH, after)
+        self.grasp_retrying(TIRE_APPROACH, |me| {
+            let grasps = knob_grasps(&me.world.object_pose(tire), &spec, heading(&me.commanded_tip()?));
+            me.grasp_object(tire, grasps, false, TIRE_APPROACH, &after)
+        })
     }
 
     fn grasp_object(
@@ -223,10 +246,15 @@ impl Execution {
         }
         let pose = self.world.object_pose(object);
         let checker = self.checker()?;
-        let along = self.links_checker(object)?;
+        // The object leaves with the gripper along `after`: checked against the robot's base.
+        let mut along = self
+            .links_checker(object)?
+            .with_held_against_base(&self.world, (object, Isometry3::identity()))
+            .map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))?;
         let mut last = None;
         for g in grasps {
             let grasp = g.inverse() * pose;
+            along.set_held_grasp(grasp);
             let mut tips = line(&raised(&g, approach), &g);
             // The hand alone collides on the way down (a wheel's ring beside the nut): no base
             // pose or arm shape helps.
@@ -245,6 +273,8 @@ impl Execution {
                     let seed = self.next_seed();
                     self.planning += transition(&mut self.world, &checker, &path.config(0), seed)?;
                     track_arm(&mut self.world, &path.arm[..descent], &path.times[..descent])?;
+                    let t0 = path.times[descent - 1];
+                    self.placed_rest = Some((path.arm[descent - 1..].to_vec(), path.times[descent - 1..].iter().map(|t| t - t0).collect()));
                     self.world.step_for(0.2);
                     let measured = close_on(&mut self.world, object)?;
                     self.held = Some((object, measured));
@@ -366,7 +396,13 @@ impl Execution {
                     end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
-                    self.continue_path(&densify(&tips))?;
+                    match (self.continue_path(&densify(&tips)), self.placed_rest.take()) {
+                        (Ok(_), _) => {}
+                        // The measured grasp differs from the intended one by a fraction of a
+                        // millimetre; the path placed for the intended one is reachable.
+                        (Err(e), Some((arm, times))) if e.class == FailureClass::Ik => track_arm(&mut self.world, &arm, &times)?,
+                        (Err(e), _) => return Err(e),
+                    }
                 }
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);

@@ -1,5 +1,6 @@
-//! Episodes of nut primitives (PickUpNut, Screw, Unscrew, PutDownNut) on the default scene and
-//! on seeded perturbations of it, with the TSRs learned once from identified demonstrations.
+//! Episodes of the nut primitives (PickUpNut, Screw, Unscrew, PutDownNut) and of the wheel's
+//! (PickUpTire, Hang, Unhang, PutDownTire) on the default scene and on seeded perturbations of
+//! it, with the TSRs learned once from identified demonstrations; whole plans.
 
 use super::primitives::Execution;
 use super::verdict::PrimitiveResult;
@@ -16,6 +17,10 @@ use slhap_sim::{ObjectId, ObjectKind, Scene, World};
 pub const MAX_HUB_SHIFT: f64 = 0.15;
 /// Largest hub turn of a perturbed scene (rad): 60°, half the studs' spacing.
 pub const MAX_HUB_TURN: f64 = std::f64::consts::FRAC_PI_3;
+
+/// Largest table move of a perturbed scene, per axis (m): it keeps the wheel on the table 9 cm
+/// or more from a hub's flange.
+pub const MAX_TABLE_SHIFT: f64 = 0.05;
 
 /// A primitive learned from one identified demonstration.
 #[derive(Clone)]
@@ -45,18 +50,20 @@ pub fn skills_of(cases: &[Case], learned: &[pt::Learned]) -> Vec<Skill> {
 }
 
 /// The perturbation of scene `index` under `seed` (index 0: none): the hub moved up to
-/// [`MAX_HUB_SHIFT`] and turned up to [`MAX_HUB_TURN`] either way, and a box beside it in
-/// half of the scenes.
+/// [`MAX_HUB_SHIFT`] and turned up to [`MAX_HUB_TURN`] either way, a box beside it in half
+/// of the scenes, and the table with the nuts and the wheel on it moved up to
+/// [`MAX_TABLE_SHIFT`] in x either way and in y away from the left hub.
 pub fn perturbation(seed: u64, index: usize) -> Perturbation {
     if index == 0 {
         return Perturbation::default();
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (0x5045_5254 + index as u64).wrapping_mul(0x9E37_79B9));
-    Perturbation {
-        hub_shift: rng.random_range(-MAX_HUB_SHIFT..=MAX_HUB_SHIFT),
-        hub_turn: rng.random_range(-MAX_HUB_TURN..=MAX_HUB_TURN),
-        obstacle: rng.random_bool(0.5),
-    }
+    let hub_shift = rng.random_range(-MAX_HUB_SHIFT..=MAX_HUB_SHIFT);
+    let hub_turn = rng.random_range(-MAX_HUB_TURN..=MAX_HUB_TURN);
+    let obstacle = rng.random_bool(0.5);
+    // Towards the left hub the box stands at the table's edge: the table moves away from it.
+    let table_shift = [rng.random_range(-MAX_TABLE_SHIFT..=MAX_TABLE_SHIFT), rng.random_range(-MAX_TABLE_SHIFT..=0.0)];
+    Perturbation { hub_shift, hub_turn, obstacle, table_shift }
 }
 
 /// One executed scene.
@@ -122,30 +129,46 @@ impl<'a> Sequence<'a> {
 /// Runs PickUpNut, Screw, Unscrew, PutDownNut with the nut and stud of the Screw among
 /// `skills` in `scene` perturbed by `p`; a primitive runs only if the one before succeeded.
 pub fn run_nut_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> anyhow::Result<SceneRun> {
+    run_episode(scene, skills, [Primitive::PickUpNut, Primitive::Screw, Primitive::Unscrew, Primitive::PutDownNut], index, p, seed)
+}
+
+/// Runs PickUpTire, Hang, Unhang, PutDownTire with the wheel and hub of the Hang among
+/// `skills` in `scene` perturbed by `p` (the Hang's hub moved and turned, a box beside it);
+/// a primitive runs only if the one before succeeded.
+pub fn run_tire_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> anyhow::Result<SceneRun> {
+    run_episode(scene, skills, [Primitive::PickUpTire, Primitive::Hang, Primitive::Unhang, Primitive::PutDownTire], index, p, seed)
+}
+
+/// `steps`: picks the object of the learned insertion (`steps[1]`) up from the table, inserts it
+/// onto that insertion's reference, takes it off again (`steps[2]`, learned too) and puts it
+/// down, in `scene` perturbed by `p` at the reference's hub.
+fn run_episode(
+    scene: &Scene,
+    skills: &[Skill],
+    steps: [Primitive; 4],
+    index: usize,
+    p: &Perturbation,
+    seed: u64,
+) -> anyhow::Result<SceneRun> {
     let t = std::time::Instant::now();
-    let screw = skills.iter().find(|s| s.call.primitive == Primitive::Screw).ok_or_else(|| anyhow::anyhow!("no Screw was learned"))?;
-    if !skills.iter().any(|s| s.call.primitive == Primitive::Unscrew) {
-        anyhow::bail!("no Unscrew was learned");
-    }
-    let (nut, stud) = (screw.call.target.clone(), screw.call.reference.clone());
-    let stud_id = scene.id(&stud).ok_or_else(|| anyhow::anyhow!("the scene has no `{stud}` (the Screw demonstration's stud)"))?;
+    let learned =
+        |p: Primitive| skills.iter().find(|s| s.call.primitive == p).ok_or_else(|| anyhow::anyhow!("no {} was learned", p.name()));
+    let (skill, insert) = (learned(steps[1])?, steps[1]);
+    learned(steps[2])?;
+    let (object, onto) = (skill.call.target.clone(), skill.call.reference.clone());
+    let onto_id = scene.id(&onto).ok_or_else(|| anyhow::anyhow!("the scene has no `{onto}` (the {} demonstration's)", insert.name()))?;
     let table = scene
         .of_kind(ObjectKind::Table)
         .first()
         .map(|t| scene.get(*t).name.clone())
-        .ok_or_else(|| anyhow::anyhow!("the scene has no table to pick the nut from"))?;
+        .ok_or_else(|| anyhow::anyhow!("the scene has no table to pick the {object} from"))?;
     if scene.robot.is_none() {
         anyhow::bail!("the scene has no robot");
     }
-    let mut seq = Sequence::new(pt::perturbed_world(scene, stud_id, p)?, skills, seed)?;
-    let call = |primitive, reference: &str| PrimitiveCall { primitive, target: nut.clone(), reference: reference.to_string() };
-    for c in [
-        call(Primitive::PickUpNut, &table),
-        call(Primitive::Screw, &stud),
-        call(Primitive::Unscrew, &stud),
-        call(Primitive::PutDownNut, &table),
-    ] {
-        seq.step(&c);
+    let mut seq = Sequence::new(pt::perturbed_world(scene, onto_id, p)?, skills, seed)?;
+    for (k, primitive) in steps.into_iter().enumerate() {
+        let reference = if k == 1 || k == 2 { onto.clone() } else { table.clone() };
+        seq.step(&PrimitiveCall { primitive, target: object.clone(), reference });
     }
     Ok(seq.finish(index, *p, t))
 }
