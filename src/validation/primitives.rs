@@ -105,10 +105,7 @@ impl Execution {
             .map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))?;
         let model = self.model()?;
         let now = reference(&self.world)?;
-        let reopen = match &self.world.scene().get(object).shape {
-            slhap_sim::scene::ShapeSpec::Nut(n) => Some(n.across_flats / 2.0 + NUT_CLEARANCE),
-            _ => None,
-        };
+        let reopen = self.nut_opening(object);
         let mut placed = place_base(model, &checker, &along, &tips, if spin_free { 0 } else { usize::MAX }, &now);
         if let (true, Some(w), Ok(p)) = (spin_free, reopen, &placed) {
             // The nut is grasped again where this path leaves it: the IK's own turn must leave
@@ -177,6 +174,15 @@ impl Execution {
         Ok(self.model()?.tip_pose(&c.base, &c.arm))
     }
 
+    /// How far each finger opens to descend on `object` if it is a nut: [`NUT_CLEARANCE`] beyond
+    /// its flats.
+    fn nut_opening(&self, object: ObjectId) -> Option<f64> {
+        match &self.world.scene().get(object).shape {
+            slhap_sim::scene::ShapeSpec::Nut(n) => Some(n.across_flats / 2.0 + NUT_CLEARANCE),
+            _ => None,
+        }
+    }
+
     /// Opens the gripper and retreats straight up by `by`.
     fn release_and_retreat(&mut self, by: f64) -> Result<(), Failure> {
         gripper(&mut self.world, false)?;
@@ -188,7 +194,7 @@ impl Execution {
 
     /// Descends on the nut from above (fingers open) and closes on it; the fingertip poses of
     /// `after` (built from the intended grasp) are solved with the descent so the base does
-    /// not move between them. Returns the grasp transform and the intended grasp.
+    /// not move between them. Returns the grasp transform measured after closing.
     fn grasp_nut(&mut self, nut: ObjectId, after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>) -> Result<Isometry3<f64>, Failure> {
         self.grasp_retrying(APPROACH, |me| {
             let grasps = nut_grasps(&me.world.object_pose(nut), heading(&me.commanded_tip()?));
@@ -236,12 +242,8 @@ impl Execution {
     ) -> Result<Isometry3<f64>, Failure> {
         // Fingers open just clear of a nut's flats (a wheel's ring can stand 2 mm beyond the
         // fingers closed on a nut); fully open for the knob.
-        let nut_flats = match &self.world.scene().get(object).shape {
-            slhap_sim::scene::ShapeSpec::Nut(n) => Some(n.across_flats),
-            _ => None,
-        };
-        match nut_flats {
-            Some(af) => set_opening(&mut self.world, af / 2.0 + NUT_CLEARANCE)?,
+        match self.nut_opening(object) {
+            Some(w) => set_opening(&mut self.world, w)?,
             None => gripper(&mut self.world, false)?,
         }
         let pose = self.world.object_pose(object);
@@ -312,6 +314,7 @@ impl Execution {
     pub fn run(&mut self, call: &PrimitiveCall, learned: Option<&LearnedTsr>, place: Option<&Isometry3<f64>>) -> PrimitiveResult {
         let t0 = self.world.time();
         self.planning = 0.0;
+        self.placed_rest = None;
         let out = self.run_inner(call, learned, place);
         let sim_seconds = self.world.time() - t0;
         let (success, predicate, detail, failure, errors) = match out {
