@@ -6,7 +6,6 @@
 use crate::core::EnvCore;
 use crate::error::EnvError;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use slhap_recorder::write::DemoHeader;
 use slhap_recorder::{AgentReward, EpisodeWriter, WriteStats};
 use slhap_sim::demonstration::{DemoMeta, JointStateSample, MocapFrame, NoiseParams, RecordKind, VisualShape, scene_visuals};
 use std::collections::BTreeMap;
@@ -108,16 +107,7 @@ impl EpisodeRecorder {
             })
             .filter(|v| frame_names.contains(&v.frame))
             .collect();
-        let scene_file = scene.attachment();
-        let urdf_file = scene.urdf_attachment();
-        let header = DemoHeader {
-            meta: &meta,
-            frame_names: &frame_names,
-            visuals: &visuals,
-            scene_file: &scene_file,
-            urdf_file: urdf_file.as_ref(),
-        };
-        let mut writer = EpisodeWriter::create(path, &header).map_err(write_err)?;
+        let mut writer = EpisodeWriter::create_in_scene(path, &scene, &meta, &frame_names, &visuals).map_err(write_err)?;
         writer.write_state(&frame, &joints).map_err(write_err)?;
         writer.write_observation(0, 0.0, observation).map_err(write_err)?;
         Ok(EpisodeRecorder { writer: Some(writer), frame_names, dt_ns: core.dt_nanos(), step: 0 })

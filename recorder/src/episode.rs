@@ -182,6 +182,20 @@ impl EpisodeWriter {
         Ok(EpisodeWriter { inner, channels, sequences: [0; 3], buf: Vec::with_capacity(4096) })
     }
 
+    /// Starts `path` for an episode in `scene`, with the scene file and its URDF attached.
+    pub fn create_in_scene(
+        path: impl AsRef<Path>,
+        scene: &slhap_sim::Scene,
+        meta: &slhap_sim::demonstration::DemoMeta,
+        frame_names: &[String],
+        visuals: &[slhap_sim::demonstration::VisualShape],
+    ) -> Result<EpisodeWriter, WriteError> {
+        let scene_file = scene.attachment();
+        let urdf_file = scene.urdf_attachment();
+        let header = DemoHeader { meta, frame_names, visuals, scene_file: &scene_file, urdf_file: urdf_file.as_ref() };
+        EpisodeWriter::create(path, &header)
+    }
+
     fn bad(&self, record: String, problem: impl ToString) -> WriteError {
         WriteError { file: self.inner.path().to_path_buf(), kind: WriteErrorKind::BadRecord { record, problem: problem.to_string() } }
     }

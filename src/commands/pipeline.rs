@@ -154,10 +154,11 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
     let rel = |p: &Path| p.strip_prefix(&a.out).unwrap_or(p).to_path_buf();
 
     let t = std::time::Instant::now();
-    let initial = check_initial_state(&scene, a.settle)?;
+    let (initial, settled) = check_initial_state(&scene, a.settle)?;
     if figures {
         let png = figs.add("scene.png", format!("the scene `{}` after {:.1} s of physics (CPU ray caster)", scene.name, a.settle))?;
-        render_scene(&scene, a.settle, &png)?;
+        let frame = slhap_sim::render::render(&settled, &slhap_sim::render::Camera::default());
+        std::fs::write(&png, frame.image.encode_png()?).map_err(|e| anyhow::anyhow!("{}: {e}", png.display()))?;
     }
     stages.push(("initial state".into(), t.elapsed().as_secs_f64()));
     if !a.json {
@@ -409,19 +410,10 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
 /// Position-noise levels of the report's noise sweep (mm), as `slhap plot noise`.
 const NOISE_LEVELS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
 
-/// Renders the scene after `settle` seconds to a PNG file, from the default camera.
-fn render_scene(scene: &slhap_sim::Scene, settle: f64, out: &Path) -> anyhow::Result<()> {
-    let mut world = World::new(scene)?;
-    world.step_for(settle.clamp(0.0, 60.0));
-    let frame = slhap_sim::render::render(&world, &slhap_sim::render::Camera::default());
-    std::fs::write(out, frame.image.encode_png()?).map_err(|e| anyhow::anyhow!("{}: {e}", out.display()))?;
-    Ok(())
-}
-
 /// Stage 1: the scene settles and every initial-state predicate is as
 /// expected (nuts and tire resting where the file puts them, nothing held,
-/// no interpenetration, the robot within its limits).
-fn check_initial_state(scene: &slhap_sim::Scene, settle: f64) -> anyhow::Result<InitialState> {
+/// no interpenetration, the robot within its limits); and the settled world.
+fn check_initial_state(scene: &slhap_sim::Scene, settle: f64) -> anyhow::Result<(InitialState, World)> {
     let mut world = World::new(scene)?;
     world.step_for(settle.clamp(0.0, 60.0));
     world.check_finite()?;
@@ -474,7 +466,7 @@ fn check_initial_state(scene: &slhap_sim::Scene, settle: f64) -> anyhow::Result<
         let s = r.state();
         serde_json::json!({"base": s.base, "arm": s.arm, "within_limits": r.model.within_limits(&s.arm, 1e-3)})
     });
-    Ok(InitialState {
+    let state = InitialState {
         scene: scene.name.clone(),
         objects: scene.objects.len(),
         settled_seconds: world.time(),
@@ -482,7 +474,8 @@ fn check_initial_state(scene: &slhap_sim::Scene, settle: f64) -> anyhow::Result<
         failures,
         deepest_interpenetration_m: deepest,
         robot,
-    })
+    };
+    Ok((state, world))
 }
 
 fn initial_text(s: &InitialState) -> Result<String, std::fmt::Error> {

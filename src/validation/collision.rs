@@ -71,11 +71,8 @@ pub struct RobotChecker {
     held_vs_base: Option<(usize, CollisionScene, Isometry3<f64>)>,
     fingers: [f64; 2],
     names: Vec<String>,
-    /// The links below arm joint 5 (the hand), as indices into `links`, with their poses in
-    /// the fingertip frame.
-    hand: Vec<(usize, Isometry3<f64>)>,
-    /// The arm joints the hand's poses were taken at.
-    hand_arm: [f64; 5],
+    /// The links below arm joint 5 (the hand), as indices into `links`.
+    hand: Vec<usize>,
 }
 
 impl RobotChecker {
@@ -104,15 +101,8 @@ impl RobotChecker {
         };
         let names = world.scene().objects.iter().map(|o| o.name.clone()).collect();
         let model = &bot.model;
-        let fingers = bot.state().fingers;
-        let poses = model.link_poses(&BasePose::new(0.0, 0.0, 0.0), &bot.state().arm, fingers);
-        let hand = links
-            .iter()
-            .enumerate()
-            .filter(|(_, (ti, _))| model.tree.is_below(*ti, model.arm[4]))
-            .map(|(k, (ti, _))| (k, poses[model.tip].inverse() * poses[*ti]))
-            .collect();
-        Ok(RobotChecker { model: model.clone(), links, held, held_vs_base, fingers, names, hand, hand_arm: bot.state().arm })
+        let hand = links.iter().enumerate().filter(|(_, (ti, _))| model.tree.is_below(*ti, model.arm[4])).map(|(k, _)| k).collect();
+        Ok(RobotChecker { model: model.clone(), links, held, held_vs_base, fingers: bot.state().fingers, names, hand })
     }
 
     fn owner(&self, h: &slhap_sim::query::Hit) -> String {
@@ -150,10 +140,23 @@ impl RobotChecker {
     /// the fingertip at `tip`, whatever the rest of the arm does: a necessary condition for
     /// a configuration with that fingertip pose to be free, at a fraction of the IK's cost.
     pub fn hand_collision(&self, tip: &Isometry3<f64>) -> Option<String> {
-        self.hand.iter().find_map(|(k, rel)| {
+        self.hand_collision_with(tip, self.fingers)
+    }
+
+    /// As [`RobotChecker::hand_collision`] with each finger at `opening` (m) instead.
+    pub fn hand_collision_open(&self, tip: &Isometry3<f64>, opening: f64) -> Option<String> {
+        self.hand_collision_with(tip, [opening; 2])
+    }
+
+    /// The hand's first collision with the fingertip at `tip` and the fingers at `fingers`; the
+    /// hand's links are rigid with the fingertip but for the fingers, so any arm joints will do.
+    fn hand_collision_with(&self, tip: &Isometry3<f64>, fingers: [f64; 2]) -> Option<String> {
+        let poses = self.model.link_poses(&BasePose::new(0.0, 0.0, 0.0), &[0.0; 5], fingers);
+        let to_tip = tip * poses[self.model.tip].inverse();
+        self.hand.iter().find_map(|k| {
             let (ti, scene) = &self.links[*k];
             scene
-                .collision(&(tip * rel))
+                .collision(&(to_tip * poses[*ti]))
                 .map(|h| format!("{} in {} by {:.1} mm", self.model.tree.links[*ti].name, self.owner(&h), h.depth * 1e3))
         })
     }
@@ -170,18 +173,6 @@ impl RobotChecker {
         if let Some((_, _, g)) = &mut self.held_vs_base {
             *g = grasp;
         }
-    }
-
-    /// As [`RobotChecker::hand_collision`] with each finger at `opening` (m) instead.
-    pub fn hand_collision_open(&self, tip: &Isometry3<f64>, opening: f64) -> Option<String> {
-        let poses = self.model.link_poses(&BasePose::new(0.0, 0.0, 0.0), &self.hand_arm, [opening; 2]);
-        let to_tip = poses[self.model.tip].inverse();
-        self.hand.iter().find_map(|(k, _)| {
-            let (ti, scene) = &self.links[*k];
-            scene
-                .collision(&(tip * to_tip * poses[*ti]))
-                .map(|h| format!("{} in {} by {:.1} mm", self.model.tree.links[*ti].name, self.owner(&h), h.depth * 1e3))
-        })
     }
 
     /// Whether configuration `c` is collision-free.

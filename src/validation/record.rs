@@ -4,7 +4,6 @@
 //! person can watch it in Foxglove.
 
 use slhap_recorder::EpisodeWriter;
-use slhap_recorder::write::DemoHeader;
 use slhap_sim::World;
 use slhap_sim::demonstration::{DemoMeta, MocapFrame, NoiseParams, RecordKind, Utterance, VisualShape, scene_visuals};
 use slhap_sim::task::PrimitiveCall;
@@ -50,16 +49,7 @@ impl ExecutionRecording {
             extra,
         };
         let visuals: Vec<VisualShape> = scene_visuals(&scene).into_iter().filter(|v| frame_names.contains(&v.frame)).collect();
-        let scene_file = scene.attachment();
-        let urdf_file = scene.urdf_attachment();
-        let header = DemoHeader {
-            meta: &meta,
-            frame_names: &frame_names,
-            visuals: &visuals,
-            scene_file: &scene_file,
-            urdf_file: urdf_file.as_ref(),
-        };
-        let writer = EpisodeWriter::create(path, &header)?;
+        let writer = EpisodeWriter::create_in_scene(path, &scene, &meta, &frame_names, &visuals)?;
         world.set_trace(Some(every));
         Ok(ExecutionRecording { writer, frames: 0 })
     }
