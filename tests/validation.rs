@@ -75,6 +75,12 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     let main1 = v["main1"]["results"].as_array().unwrap();
     assert_eq!(main1.len() + v["main1"]["skipped"].as_array().unwrap().len(), 14);
     assert!(main1.len() >= 7, "{}", v["main1"]);
+    // main1 is executed as the hierarchy learned from user 1's narration expands it, and recorded.
+    assert!(
+        v["main1"]["narration"].as_array().unwrap().iter().any(|s| s["text"] == "starting task add nut (nut 1, table, left hub stud 1)")
+    );
+    assert!(out_dir.join("execution/main1.mcap").exists());
+    assert!(v["main1"]["recorded_states"].as_u64().unwrap() > 100, "{}", v["main1"]["recorded_states"]);
     let runs = v["execution_runs"].as_array().unwrap();
     assert_eq!(runs.len(), 4);
     for s in v["execution"].as_array().unwrap() {
@@ -228,6 +234,12 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
         }
         assert!(results[1]["detail"].as_str().unwrap().contains("3 of 3 studs through holes"), "{}", results[1]);
         assert!(results[3]["detail"].as_str().unwrap().contains("above the wheel"), "{}", results[3]);
+    }
+    // The learned hierarchy drives it: the robot announces each learned task as it starts.
+    let said: Vec<&str> = plans[0]["narration"].as_array().unwrap().iter().map(|s| s["text"].as_str().unwrap()).collect();
+    for task in ["put on tire (tire, table, left hub)", "add nut (nut 1, table, left hub stud 1)", "move tire (tire, left hub, right hub)"]
+    {
+        assert!(said.contains(&format!("starting task {task}").as_str()), "no `{task}` in {said:?}");
     }
     // Every primitive is judged and logged; a failure carries its class.
     for r in plans {

@@ -11,6 +11,7 @@ use slhap_learning::hierarchy::{
     to_hddl,
 };
 use slhap_sim::Scene;
+use slhap_sim::demonstration::Demonstration;
 use slhap_sim::task::{Plan, PrimitiveCall, SymbolicState, parse_narration};
 use std::path::{Path, PathBuf};
 
@@ -104,13 +105,10 @@ pub fn scene_state(scene: &Scene, catalog: &ObjectCatalog) -> anyhow::Result<Sce
     SceneState::from_symbolic(catalog, &SymbolicState::from_scene(scene)).with_context(|| format!("scene `{}`", scene.name))
 }
 
-/// The narrated primitives of a recording, parsed with the narration
-/// grammar, and the state its plan starts in.
-pub fn narrated_calls(path: &Path) -> anyhow::Result<(ObjectCatalog, SceneState, Vec<PrimitiveCall>)> {
-    let rec = slhap_recorder::read::read_recording(path)?;
-    let demo = rec.demonstration;
-    let label = path.display().to_string();
-    let scene = crate::primitive_tsr::attached_scene(&demo, &label)?;
+/// The narrated primitives of a demonstration (`label` names it in errors), parsed with the
+/// narration grammar, and the state its plan starts in.
+pub fn narrated_calls(demo: &Demonstration, label: &str) -> anyhow::Result<(ObjectCatalog, SceneState, Vec<PrimitiveCall>)> {
+    let scene = crate::primitive_tsr::attached_scene(demo, label)?;
     let catalog = ObjectCatalog::from_scene(&scene);
     let objects = catalog.narration_objects();
     let mut calls = Vec::new();
@@ -135,12 +133,19 @@ pub fn narrated_calls(path: &Path) -> anyhow::Result<(ObjectCatalog, SceneState,
 
 /// Learns the HTN of a recording's narration with a simulated teacher.
 pub fn learn_recording(path: &Path, accept: f64, seed: u64) -> anyhow::Result<(ObjectCatalog, NarratedSession)> {
+    let rec = slhap_recorder::read::read_recording(path)?;
+    learn_narrated(&rec.demonstration, &path.display().to_string(), accept, seed)
+}
+
+/// Learns an HTN from the narration of `demo` (`label` names it in errors) with a simulated
+/// teacher who accepts each suggestion with probability `accept`, seeded by `seed`.
+pub fn learn_narrated(demo: &Demonstration, label: &str, accept: f64, seed: u64) -> anyhow::Result<(ObjectCatalog, NarratedSession)> {
     if !(0.0..=1.0).contains(&accept) {
         return Err(UsageError(format!("--accept {accept}: expected a probability in [0, 1]")).into());
     }
-    let (catalog, state, calls) = narrated_calls(path)?;
+    let (catalog, state, calls) = narrated_calls(demo, label)?;
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let s = learn_from_narration(&catalog, &state, &calls, accept, &mut rng).with_context(|| format!("{}", path.display()))?;
+    let s = learn_from_narration(&catalog, &state, &calls, accept, &mut rng).with_context(|| label.to_string())?;
     Ok((catalog, s))
 }
 

@@ -203,7 +203,7 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
     // narration of main1 with a simulated teacher who accepts every
     // suggestion.
     let t = std::time::Instant::now();
-    let (_, session) = crate::commands::htn::learn_recording(&main1, 1.0, a.seed)?;
+    let (main1_catalog, session) = crate::commands::htn::learn_recording(&main1, 1.0, a.seed)?;
     let htn_file = a.out.join("main1.htn.json");
     std::fs::write(&htn_file, session.htn.to_json()).map_err(|e| anyhow::anyhow!("{}: {e}", htn_file.display()))?;
     let tree_svg = a.out.join("main1_htn.svg");
@@ -326,22 +326,20 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
         Some(&episode),
     )?;
     recordings.push(rel(&episode));
-    // The plan main1, every primitive with the skills learned above.
-    let main1_run = crate::validation::scenario::run_plan(&scene, &Plan::builtin("main1")?, &skills, a.seed)?;
+    // The plan main1 as the hierarchy learned above expands it, every primitive with the skills
+    // learned above, recorded as an episode too.
+    let main1_episode = exec_dir.join("main1.mcap");
+    let main1_run =
+        crate::validation::command::run_learned_plan(&scene, &session.htn, &main1_catalog, "main1", &skills, a.seed, Some(&main1_episode))?;
+    recordings.push(rel(&main1_episode));
     stages.push(("execution".into(), t.elapsed().as_secs_f64()));
     sections.push(
         format!(
-            "execution (the youBot executes the nut's and the wheel's primitives learned from user 1's identified trajectories in the default scene and {PIPELINE_PERTURBED} perturbed ones, the taught command and the plan main1)"
+            "execution (the youBot executes the nut's and the wheel's primitives learned from user 1's identified trajectories in the default scene and {PIPELINE_PERTURBED} perturbed ones, the taught command and the plan main1 from the learned hierarchy)"
         ),
         crate::commands::validate::summary_text(&execution)?
             + &crate::commands::validate::command_text(&command)?
-            + &format!(
-                "main1: {} of {} primitives succeeded ({:.1} s)\n",
-                main1_run.results.iter().filter(|r| r.success).count(),
-                main1_run.results.len() + main1_run.skipped.len(),
-                main1_run.wall_seconds
-            )
-            + &crate::commands::validate::run_text(&main1_run)?,
+            + &crate::commands::validate::command_text(&main1_run)?,
     );
 
     // Relevance templates (seed 002): the four move experiments with three

@@ -29,24 +29,31 @@ pub struct CaseArgs {
 impl CaseArgs {
     /// The cases of `primitives`.
     pub fn cases(&self, primitives: &[Primitive]) -> anyhow::Result<Vec<Case>> {
-        let source =
-            Source::parse(&self.from).ok_or_else(|| UsageError(format!("--from `{}`: expected identified or ground-truth", self.from)))?;
-        let tmp;
-        let paths = if self.paths.is_empty() {
-            tmp = std::env::temp_dir().join(format!("slhap-tsr-{}", std::process::id()));
+        pt::cases_for_user(&self.user_data()?, primitives, self.source()?)
+    }
+
+    /// How the demonstrated interval is chosen (`--from`).
+    pub fn source(&self) -> anyhow::Result<Source> {
+        Ok(Source::parse(&self.from).ok_or_else(|| UsageError(format!("--from `{}`: expected identified or ground-truth", self.from)))?)
+    }
+
+    /// The chosen user's demonstrations: from the recordings given, or from a fresh default
+    /// dataset's user 1 (generated in a temporary folder that is removed once read).
+    pub fn user_data(&self) -> anyhow::Result<crate::identification::UserData> {
+        let mut users = if self.paths.is_empty() {
+            let tmp = std::env::temp_dir().join(format!("slhap-tsr-{}", std::process::id()));
             crate::dataset::generate_default(1, 1, &slhap_sim::demonstration::DemoConfig::default(), &tmp, false)?;
-            vec![tmp.clone()]
+            let users = crate::identification::load_users(&crate::identification::mcap_files(std::slice::from_ref(&tmp))?);
+            // Best effort: a leftover temporary folder does no harm.
+            let _ = std::fs::remove_dir_all(&tmp);
+            users?
         } else {
-            self.paths.clone()
+            crate::identification::load_users(&crate::identification::mcap_files(&self.paths)?)?
         };
-        let files = crate::identification::mcap_files(&paths)?;
-        let mut users = crate::identification::load_users(&files)?;
         if let Some(u) = &self.user {
             users.retain(|x| &x.user == u);
         }
-        let user =
-            users.into_iter().next().ok_or_else(|| UsageError(format!("no recordings by {}", self.user.as_deref().unwrap_or("anyone"))))?;
-        pt::cases_for_user(&user, primitives, source)
+        Ok(users.into_iter().next().ok_or_else(|| UsageError(format!("no recordings by {}", self.user.as_deref().unwrap_or("anyone"))))?)
     }
 }
 

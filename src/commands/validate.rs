@@ -37,11 +37,12 @@ pub struct ValidateArgs {
     #[arg(long, default_value_t = 0)]
     command: usize,
     /// Also execute the whole plan main1 ("mount the wheel with one nut, move it to the other
-    /// hub, unmount") with the youBot on the unperturbed scene, with this many planner seeds.
+    /// hub, unmount"), as the hierarchy learned from the user's narration of it expands it, with
+    /// the youBot on the unperturbed scene, with this many planner seeds.
     #[arg(long, default_value_t = 0)]
     main1: usize,
-    /// Record each command execution as an episode MCAP file in this folder
-    /// (`add_three_nuts_seed<S>.mcap`).
+    /// Record each execution of the command and of main1 as an episode MCAP file in this folder
+    /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
     #[arg(long)]
     record: Option<std::path::PathBuf>,
     /// Print JSON.
@@ -186,7 +187,12 @@ pub fn command_text(c: &crate::validation::command::CommandRun) -> Result<String
     for s in &c.skipped {
         writeln!(out, "  skip  {s}")?;
     }
-    writeln!(out, "{} of {} studs with a nut seated ({:.1} s)", c.seated.len(), c.studs, c.wall_seconds)?;
+    let ok = c.results.iter().filter(|x| x.success).count();
+    write!(out, "{ok} of {} primitives succeeded", c.results.len() + c.skipped.len())?;
+    if c.studs > 0 {
+        write!(out, ", {} of {} studs with a nut seated", c.seated.len(), c.studs)?;
+    }
+    writeln!(out, " ({:.1} s)", c.wall_seconds)?;
     if let Some(f) = &c.recording {
         writeln!(out, "recorded to {f}")?;
     }
@@ -201,8 +207,8 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
         }
     }
     if let Some(d) = &a.record {
-        if a.command == 0 {
-            return Err(UsageError("--record: expected --command N too (it records the command's executions)".into()).into());
+        if a.command == 0 && a.main1 == 0 {
+            return Err(UsageError("--record: expected --command N or --main1 N too (it records their executions)".into()).into());
         }
         std::fs::create_dir_all(d).map_err(|e| anyhow::anyhow!("--record {}: {e}", d.display()))?;
     }
@@ -211,8 +217,21 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
         return Err(UsageError(format!("--scene {}: the scene has no robot to execute with", scene.file)).into());
     }
     let t = std::time::Instant::now();
-    let cases = a.cases.cases(&crate::primitive_tsr::TSR_PRIMITIVES)?;
+    let user = a.cases.user_data()?;
+    let cases = crate::primitive_tsr::cases_for_user(&user, &crate::primitive_tsr::TSR_PRIMITIVES, a.cases.source()?)?;
     let skills = learn_skills(&cases)?;
+    // main1 as the hierarchy learned from the user's narration of it executes it.
+    let main1_htn = if a.main1 > 0 {
+        let k = user
+            .demos
+            .iter()
+            .position(|d| d.meta.plan == "main1")
+            .ok_or_else(|| UsageError(format!("--main1: {} has no recording of main1 to learn its hierarchy from", user.user)))?;
+        let (catalog, session) = crate::commands::htn::learn_narrated(&user.demos[k], &user.labels[k], 1.0, a.seed)?;
+        Some((catalog, session.htn))
+    } else {
+        None
+    };
     let learn_seconds = t.elapsed().as_secs_f64();
     let n = a.perturb + 1;
     let runs = execute(&scene, &skills, n, a.seed, !a.json)?;
@@ -231,11 +250,17 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     } else {
         Vec::new()
     };
-    let main1 = slhap_sim::task::Plan::builtin("main1")?;
-    let plans: Vec<SceneRun> = (0..a.main1)
-        .into_par_iter()
-        .map(|k| crate::validation::scenario::run_plan(&scene, &main1, &skills, a.seed.wrapping_add(k as u64)))
-        .collect::<anyhow::Result<_>>()?;
+    let plans: Vec<crate::validation::command::CommandRun> = match &main1_htn {
+        Some((catalog, htn)) => (0..a.main1)
+            .into_par_iter()
+            .map(|k| {
+                let seed = a.seed.wrapping_add(k as u64);
+                let file = a.record.as_ref().map(|d| d.join(format!("main1_seed{seed}.mcap")));
+                crate::validation::command::run_learned_plan(&scene, htn, catalog, "main1", &skills, seed, file.as_deref())
+            })
+            .collect::<anyhow::Result<_>>()?,
+        None => Vec::new(),
+    };
     let wall = t.elapsed().as_secs_f64();
     if a.json {
         let learned: Vec<_> =
@@ -270,17 +295,11 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     }
     print!("{}", summary_text(&summary)?);
     for (k, r) in plans.iter().enumerate() {
-        let ok = r.results.iter().filter(|x| x.success).count();
-        println!(
-            "main1, planner seed {}: {ok} of {} primitives succeeded ({:.1} s)",
-            a.seed.wrapping_add(k as u64),
-            r.results.len() + r.skipped.len(),
-            r.wall_seconds
-        );
-        print!("{}", run_text(r)?);
+        println!("main1 from the learned hierarchy, planner seed {}:", a.seed.wrapping_add(k as u64));
+        print!("{}", command_text(r)?);
     }
     if !plans.is_empty() {
-        let full = plans.iter().filter(|r| r.skipped.is_empty() && r.results.iter().all(|x| x.success)).count();
+        let full = plans.iter().filter(|r| r.end_to_end()).count();
         println!("main1 end to end: {full} of {} planner seeds", plans.len());
     }
     if let Some(c) = commands.first() {

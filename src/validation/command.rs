@@ -3,13 +3,16 @@
 //! "add three nuts to the right hub" expands to its primitives with the arguments bound and
 //! checked against the scene, and the youBot executes them, narrating each task and primitive
 //! as it starts; the physics says how many nuts are seated.
+//! A demonstrated plan (main1) runs the same way: the task instances the HTN learned from its
+//! narration holds, each expanded in turn.
 
 use super::record::ExecutionRecording;
 use super::scenario::{Sequence, Skill};
 use super::verdict::PrimitiveResult;
 use anyhow::Context;
 use serde::Serialize;
-use slhap_learning::hierarchy::{Dialogue, Htn, ObjectCatalog, Reply, TaskRef, bind_by_kind, expand};
+use slhap_learning::hierarchy::{Dialogue, Expansion, Htn, ObjectCatalog, Reply, TaskRef, bind_by_kind, expand};
+use slhap_sim::task::PrimitiveCall;
 use slhap_sim::{ObjectKind, Scene};
 
 /// What the teacher says in the teaching dialogue, in order (Fig. 1 of seed 000).
@@ -18,7 +21,7 @@ pub const TEACHING: [&str; 6] = ["pick up nut 1 from table", "screw nut 1 on lef
 /// One line the robot said as a task or primitive started.
 #[derive(Debug, Clone, Serialize)]
 pub struct Said {
-    /// Nesting depth of the task (0: the command itself).
+    /// Nesting depth of the task (0: the command itself, or a task of a learned plan).
     pub depth: usize,
     /// What it said, e.g. `starting task screw (nut 1, right hub stud 1)`.
     pub text: String,
@@ -47,6 +50,13 @@ pub struct CommandRun {
     pub studs: usize,
     /// Wall time (s).
     pub wall_seconds: f64,
+}
+
+impl CommandRun {
+    /// Whether every primitive was attempted and succeeded.
+    pub fn end_to_end(&self) -> bool {
+        self.skipped.is_empty() && self.results.iter().all(|r| r.success)
+    }
 }
 
 /// Teaches "add nut" and "add three nuts" through the dialogue with `scene`'s objects; the
@@ -81,18 +91,68 @@ pub fn run_command(
     let task_ref = TaskRef::Compound(task.to_string());
     let args = bind_by_kind(htn, catalog, &task_ref, objects).with_context(|| format!("`{task}` on {objects:?}"))?;
     let ex = expand(htn, catalog, &state, &task_ref, &args).with_context(|| format!("`{task}` on {objects:?}"))?;
-    let mut world = slhap_sim::World::new(scene)?;
     let command = format!("{task} ({})", objects.join(", "));
+    run_expansions(scene, &command, &[ex], objects, skills, seed, record, t0)
+}
+
+/// The task instances an HTN learned from a demonstration holds (its roots), each expanded in
+/// turn from the scene's state with the objects the demonstration bound: the demonstrated plan
+/// as the learned hierarchy executes it.
+pub fn expand_roots(scene: &Scene, htn: &Htn, catalog: &ObjectCatalog) -> anyhow::Result<Vec<Expansion>> {
+    let mut state = crate::commands::htn::scene_state(scene, catalog)?;
+    let mut out = Vec::new();
+    for node in &htn.roots {
+        let args: Vec<Option<String>> = node.args.iter().cloned().map(Some).collect();
+        let ex =
+            expand(htn, catalog, &state, &node.task, &args).with_context(|| format!("{} ({})", node.task.label(), node.args.join(", ")))?;
+        state = ex.state.clone();
+        out.push(ex);
+    }
+    Ok(out)
+}
+
+/// Executes the learned plan of `htn` (its roots, see [`expand_roots`]) named `plan` in a
+/// fresh world of `scene` with the learned `skills`, planner seed `seed`; recorded to `record`
+/// if given.
+pub fn run_learned_plan(
+    scene: &Scene,
+    htn: &Htn,
+    catalog: &ObjectCatalog,
+    plan: &str,
+    skills: &[Skill],
+    seed: u64,
+    record: Option<&std::path::Path>,
+) -> anyhow::Result<CommandRun> {
+    let t0 = std::time::Instant::now();
+    let expansions = expand_roots(scene, htn, catalog)?;
+    run_expansions(scene, plan, &expansions, &[], skills, seed, record, t0)
+}
+
+/// Executes `expansions` in order in a fresh world of `scene` as `command`, narrating each task
+/// and primitive as it starts; at the end the studs of `hubs` are checked for seated nuts.
+#[allow(clippy::too_many_arguments)]
+fn run_expansions(
+    scene: &Scene,
+    command: &str,
+    expansions: &[Expansion],
+    hubs: &[String],
+    skills: &[Skill],
+    seed: u64,
+    record: Option<&std::path::Path>,
+    t0: std::time::Instant,
+) -> anyhow::Result<CommandRun> {
+    let calls: Vec<PrimitiveCall> = expansions.iter().flat_map(|e| e.calls.iter().cloned()).collect();
+    let mut world = slhap_sim::World::new(scene)?;
     let mut recording = match record {
-        Some(p) => Some(ExecutionRecording::start(p, &mut world, &command, &ex.calls, seed)?),
+        Some(p) => Some(ExecutionRecording::start(p, &mut world, command, &calls, seed)?),
         None => None,
     };
     let mut seq = Sequence::new(world, skills, seed)?;
-    let mut calls = ex.calls.iter().peekable();
+    let mut calls = calls.iter().peekable();
     let mut narration = Vec::new();
-    for ev in &ex.events {
+    for ev in expansions.iter().flat_map(|e| &e.events) {
         // A task's line is about its first primitive, the next one to run.
-        let call = *calls.peek().ok_or_else(|| anyhow::anyhow!("the expansion of `{task}` has fewer primitives than start events"))?;
+        let call = *calls.peek().ok_or_else(|| anyhow::anyhow!("the expansion of `{command}` has fewer primitives than start events"))?;
         let text = ev.text();
         if let (Some(r), false) = (&mut recording, seq.failed()) {
             r.say(&mut seq.exec.world, &text, call)?;
@@ -112,7 +172,7 @@ pub fn run_command(
         }
         None => None,
     };
-    let studs: Vec<String> = objects
+    let studs: Vec<String> = hubs
         .iter()
         .filter_map(|o| scene.id(o))
         .flat_map(|h| scene.get(h).parts.clone())
@@ -131,7 +191,7 @@ pub fn run_command(
         }
     }
     Ok(CommandRun {
-        command,
+        command: command.to_string(),
         recording: record.map(|p| p.display().to_string()),
         recorded_states,
         narration,

@@ -1,6 +1,7 @@
 //! Episodes of the nut primitives (PickUpNut, Screw, Unscrew, PutDownNut) and of the wheel's
 //! (PickUpTire, Hang, Unhang, PutDownTire) on the default scene and on seeded perturbations of
-//! it, with the TSRs learned once from identified demonstrations; whole plans.
+//! it, with the TSRs learned once from identified demonstrations; the primitive sequence that
+//! whole tasks (see [`super::command`]) run in.
 
 use super::primitives::Execution;
 use super::verdict::PrimitiveResult;
@@ -171,16 +172,4 @@ fn run_episode(
         seq.step(&PrimitiveCall { primitive, target: object.clone(), reference });
     }
     Ok(seq.finish(index, *p, t))
-}
-
-/// Runs the plan `plan` (e.g. `main1`) in a fresh world of `scene` with the learned `skills`
-/// (the TSR primitives), planner seed `seed`; put-downs return each object to where it
-/// started. A primitive runs only if the one before succeeded.
-pub fn run_plan(scene: &Scene, plan: &slhap_sim::task::Plan, skills: &[Skill], seed: u64) -> anyhow::Result<SceneRun> {
-    let t = std::time::Instant::now();
-    let mut seq = Sequence::new(World::new(scene)?, skills, seed)?;
-    for c in &plan.steps {
-        seq.step(c);
-    }
-    Ok(seq.finish(0, Perturbation::default(), t))
 }
