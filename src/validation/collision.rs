@@ -62,6 +62,11 @@ impl Config {
     }
 }
 
+/// Clearance a placed base keeps from the scene where it can (m). A base placed to graze the
+/// table's side touched it on the way in (the motors track to a fraction of a millimetre) and
+/// friction held it there, 5 cm and 0.09 rad short of its goal, with the wheel in the hand.
+pub const BASE_CLEARANCE: f64 = 0.012;
+
 /// A frozen robot-against-scene collision checker.
 pub struct RobotChecker {
     model: YoubotModel,
@@ -73,6 +78,8 @@ pub struct RobotChecker {
     names: Vec<String>,
     /// The links below arm joint 5 (the hand), as indices into `links`.
     hand: Vec<usize>,
+    /// The base link, as an index into `links`.
+    base: Option<usize>,
 }
 
 impl RobotChecker {
@@ -102,7 +109,8 @@ impl RobotChecker {
         let names = world.scene().objects.iter().map(|o| o.name.clone()).collect();
         let model = &bot.model;
         let hand = links.iter().enumerate().filter(|(_, (ti, _))| model.tree.is_below(*ti, model.arm[4])).map(|(k, _)| k).collect();
-        Ok(RobotChecker { model: model.clone(), links, held, held_vs_base, fingers: bot.state().fingers, names, hand })
+        let base = links.iter().position(|(ti, _)| *ti == model.tree.root);
+        Ok(RobotChecker { model: model.clone(), links, held, held_vs_base, fingers: bot.state().fingers, names, hand, base })
     }
 
     fn owner(&self, h: &slhap_sim::query::Hit) -> String {
@@ -134,6 +142,27 @@ impl RobotChecker {
             }
         }
         None
+    }
+
+    /// The base's distance from the scene at `base` (m), up to [`BASE_CLEARANCE`].
+    pub fn base_distance(&self, base: &BasePose) -> f64 {
+        self.base.map_or(BASE_CLEARANCE, |k| {
+            let (ti, scene) = &self.links[k];
+            let pose = self.model.link_poses(base, &[0.0; 5], self.fingers)[*ti];
+            scene.signed_distance(&pose, BASE_CLEARANCE)
+        })
+    }
+
+    /// Whether the base at `base` keeps [`BASE_CLEARANCE`] from the scene.
+    pub fn base_clear(&self, base: &BasePose) -> bool {
+        self.base_distance(base) >= BASE_CLEARANCE
+    }
+
+    /// This checker for a move from `from` to `to`: free configurations whose base also stays
+    /// [`BASE_CLEARANCE`] from the scene, or as far as the nearer end of the move is.
+    pub fn keeping_clearance(&self, from: &Config, to: &Config) -> ClearanceKeeping<'_> {
+        let margin = BASE_CLEARANCE.min(self.base_distance(&from.base)).min(self.base_distance(&to.base)) - CLEARANCE_SLACK;
+        ClearanceKeeping { checker: self, margin }
     }
 
     /// The first collision of the hand (the links below arm joint 5: wrist, palm, fingers) with
@@ -185,6 +214,43 @@ impl RobotChecker {
     pub fn motion_free(&self, a: &Config, b: &Config) -> bool {
         let n = (a.distance(b) / MOTION_RESOLUTION).ceil().max(1.0) as usize;
         (1..=n).all(|k| self.free(&a.lerp(b, k as f64 / n as f64)))
+    }
+}
+
+/// How much closer than the nearer end of a move a base may come to the scene (m): the
+/// distance queries' own resolution.
+const CLEARANCE_SLACK: f64 = 1e-4;
+
+/// A [`RobotChecker`] for one move: see [`RobotChecker::keeping_clearance`].
+pub struct ClearanceKeeping<'a> {
+    checker: &'a RobotChecker,
+    margin: f64,
+}
+
+impl ClearanceKeeping<'_> {
+    /// The checker it keeps the clearance for.
+    pub fn checker(&self) -> &RobotChecker {
+        self.checker
+    }
+
+    /// Whether `c` is free and its base keeps the move's clearance.
+    pub fn free(&self, c: &Config) -> bool {
+        self.checker.free(c) && self.checker.base_distance(&c.base) >= self.margin
+    }
+
+    /// Whether the straight motion from `a` to `b` is, checked as [`RobotChecker::motion_free`].
+    pub fn motion_free(&self, a: &Config, b: &Config) -> bool {
+        let n = (a.distance(b) / MOTION_RESOLUTION).ceil().max(1.0) as usize;
+        (1..=n).all(|k| self.free(&a.lerp(b, k as f64 / n as f64)))
+    }
+}
+
+impl Validity<DVector<f64>> for ClearanceKeeping<'_> {
+    fn state_free(&self, s: &DVector<f64>) -> bool {
+        self.free(&Config::from_vector(s))
+    }
+    fn motion_free(&self, a: &DVector<f64>, b: &DVector<f64>) -> bool {
+        ClearanceKeeping::motion_free(self, &Config::from_vector(a), &Config::from_vector(b))
     }
 }
 

@@ -3,7 +3,7 @@
 //! tracked sample by sample with velocity feed-forward, and collision-checked transitions
 //! (RRT-Connect in the 8-D base + arm space when the straight move collides).
 
-use super::collision::{Config, RobotChecker};
+use super::collision::{ClearanceKeeping, Config, RobotChecker};
 use super::verdict::{Failure, FailureClass};
 use crate::move_execution::wait_idle;
 use nalgebra::DVector;
@@ -107,11 +107,14 @@ pub fn transition(world: &mut World, checker: &RobotChecker, to: &Config, seed: 
         return Err(Failure::new(FailureClass::Ik, format!("the transition's goal configuration collides ({hit})")));
     }
     let t = std::time::Instant::now();
-    if checker.motion_free(&from, &to) {
+    // The base keeps its clearance on the way: a base that grazes the table on its way past
+    // touches it and sticks there.
+    let keeping = checker.keeping_clearance(&from, &to);
+    if keeping.motion_free(&from, &to) {
         move_straight(world, &to)?;
         return Ok(t.elapsed().as_secs_f64());
     }
-    let path = plan_transition(world, checker, &from, &to, seed)?;
+    let path = plan_transition(world, &keeping, &from, &to, seed)?;
     let seconds = t.elapsed().as_secs_f64();
     for c in path.iter().skip(1) {
         move_straight(world, c)?;
@@ -121,8 +124,8 @@ pub fn transition(world: &mut World, checker: &RobotChecker, to: &Config, seed: 
 
 /// RRT-Connect from `from` to `to` in the base + arm space: the base within 1 m of both ends'
 /// box (yaw within 1 rad), the arm within its joint limits.
-pub fn plan_transition(world: &World, checker: &RobotChecker, from: &Config, to: &Config, seed: u64) -> Result<Vec<Config>, Failure> {
-    if let Some(hit) = checker.collision(from) {
+pub fn plan_transition(world: &World, checker: &ClearanceKeeping, from: &Config, to: &Config, seed: u64) -> Result<Vec<Config>, Failure> {
+    if let Some(hit) = checker.checker().collision(from) {
         return Err(Failure::new(FailureClass::PlanningTimeOut, format!("the transition starts in collision ({hit})")));
     }
     let model = &bot(world)?.model;

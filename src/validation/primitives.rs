@@ -24,8 +24,13 @@ pub const LIFT: f64 = 0.06;
 /// 5 cm above the table and 14 cm inside its edge, where a 5-joint arm pointing down reaches
 /// only up to about 16 cm above the floor (joint 4 at its limit).
 pub const TIRE_LIFT: f64 = 0.035;
-/// Vertical descent onto the wheel's knob (m); see [`TIRE_LIFT`].
+/// Vertical descent onto the wheel's knob on the table (m); see [`TIRE_LIFT`].
 pub const TIRE_APPROACH: f64 = 0.02;
+/// Vertical descent onto the knob of a hung wheel (m), which stands higher: the fingertips
+/// start 8 mm above the knob's top. From [`TIRE_APPROACH`] the open fingers already straddle
+/// the knob, 1.5 mm from it, and the base's last few millimetres of tracking in the move there
+/// put a finger on the knob's rim.
+pub const HUNG_TIRE_APPROACH: f64 = 0.045;
 /// Lift the pick-up predicate requires (m).
 pub const MIN_LIFT: f64 = 0.03;
 /// Height above its place from which a put-down releases a nut (m).
@@ -221,14 +226,19 @@ impl Execution {
     /// Descends on the wheel's knob from above and closes on it, as [`Execution::grasp_nut`];
     /// the wheel's turn about its axis matters (its holes go over the studs), so the whole
     /// gripper orientation is kept along `after`.
-    fn grasp_tire(&mut self, tire: ObjectId, after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>) -> Result<Isometry3<f64>, Failure> {
+    fn grasp_tire(
+        &mut self,
+        tire: ObjectId,
+        approach: f64,
+        after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>,
+    ) -> Result<Isometry3<f64>, Failure> {
         let spec = match &self.world.scene().get(tire).shape {
             slhap_sim::scene::ShapeSpec::Tire(t) => t.clone(),
             _ => return Err(Failure::new(FailureClass::Grasp, "not a wheel")),
         };
-        self.grasp_retrying(TIRE_APPROACH, |me| {
+        self.grasp_retrying(approach, |me| {
             let grasps = knob_grasps(&me.world.object_pose(tire), &spec, heading(&me.commanded_tip()?));
-            me.grasp_object(tire, grasps, false, TIRE_APPROACH, &after)
+            me.grasp_object(tire, grasps, false, approach, &after)
         })
     }
 
@@ -309,6 +319,26 @@ impl Execution {
         }
     }
 
+    /// The insertion chain `learned` (in the reference's frame) mapped onto `reference` in this
+    /// world, raised along the reference's axis as far as its goal is in something that was not
+    /// there in the demonstration: a nut screwed on where the demonstrated nut went onto a bare
+    /// stud seats on the hung wheel, 1–30 mm higher.
+    fn seated_on(&self, object: ObjectId, reference: ObjectId, learned: &LearnedTsr) -> Result<LearnedTsr, Failure> {
+        use slhap_learning::tsr::feasibility::Feasibility as _;
+        let at = self.world.object_pose(reference);
+        let l = learned.transformed(&at);
+        let feas = pt::feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
+        if feas.pose_free(&l.goal) {
+            return Ok(l);
+        }
+        let lifted = |dz: f64| learned.transformed(&(at * Translation3::new(0.0, 0.0, dz)));
+        (1..=SEAT_STEPS)
+            .map(|k| k as f64 * SEAT_STEP)
+            .find(|dz| feas.pose_free(&lifted(*dz).goal))
+            .map(|dz| lifted(dz + SEAT_STEP))
+            .ok_or_else(|| Failure::new(FailureClass::PlanningTimeOut, "the learned goal is in collision, and stays so raised 30 mm"))
+    }
+
     /// Executes `call` (`learned` is its TSR chain in the reference's frame for Screw, Unscrew,
     /// Hang and Unhang; `place` the pose a put-down puts the object at) and checks its predicate.
     pub fn run(&mut self, call: &PrimitiveCall, learned: Option<&LearnedTsr>, place: Option<&Isometry3<f64>>) -> PrimitiveResult {
@@ -356,7 +386,7 @@ impl Execution {
                 if call.primitive == Primitive::PickUpNut {
                     self.grasp_nut(object, lift)?;
                 } else {
-                    self.grasp_tire(object, lift)?;
+                    self.grasp_tire(object, TIRE_APPROACH, lift)?;
                 }
                 let tip = self.commanded_tip()?;
                 self.continue_path(&line(&tip, &raised(&tip, lift_by)))?;
@@ -376,7 +406,11 @@ impl Execution {
                 let learned = learned.ok_or_else(|| Failure::new(FailureClass::PlanningTimeOut, "no learned TSR"))?;
                 let is_nut = matches!(call.primitive, Primitive::Screw | Primitive::Unscrew);
                 let inserting = matches!(call.primitive, Primitive::Screw | Primitive::Hang);
-                let l = learned.transformed(&self.world.object_pose(reference));
+                let l = if inserting {
+                    self.seated_on(object, reference, learned)?
+                } else {
+                    learned.transformed(&self.world.object_pose(reference))
+                };
                 let planned = self.object_path(object, &l)?;
                 let dense = match (is_nut, &self.world.scene().get(reference).shape) {
                     (true, slhap_sim::scene::ShapeSpec::Stud { length, .. }) => {
@@ -395,7 +429,15 @@ impl Execution {
                     self.release_and_retreat(APPROACH)?;
                 } else {
                     let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    let grasp = if is_nut { self.grasp_nut(object, after)? } else { self.grasp_tire(object, after)? };
+                    let grasp = if is_nut {
+                        self.grasp_nut(object, after)?
+                    } else {
+                        // From above the knob where the arm reaches that, else as on the table.
+                        match self.grasp_tire(object, HUNG_TIRE_APPROACH, &after) {
+                            Err(e) if e.class == FailureClass::Ik => self.grasp_tire(object, TIRE_APPROACH, &after)?,
+                            r => r?,
+                        }
+                    };
                     end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
@@ -446,6 +488,11 @@ impl Execution {
         }
     }
 }
+
+/// Steps of [`Execution::seated_on`]'s search up the reference's axis (m), and their number.
+pub const SEAT_STEP: f64 = 0.0005;
+/// See [`SEAT_STEP`]: 30 mm.
+pub const SEAT_STEPS: usize = 60;
 
 /// Turns of a nut about its axis considered when the IK's free choice collides (5° apart).
 pub const SPIN_STEPS: usize = 72;
@@ -513,31 +560,32 @@ pub const ENTRY: f64 = 0.003;
 /// plans the nut alone, and up there its path wanders where the fingers around the nut hit
 /// what stands beside the stud (a hung wheel's ring, 2–6 mm from them). The part through
 /// the passage is kept as planned but for the nut's free turn about its axis, held at one
-/// value; a path that never rises above the tip is kept whole.
+/// value. A removal that ends on the stud goes on up its axis to [`APPROACH`] above the tip;
+/// an insertion that never rises above the tip is kept whole.
 fn along_axis(path: &[Isometry3<f64>], stud: &Isometry3<f64>, length: f64, inserting: bool) -> Vec<Isometry3<f64>> {
     let mut p: Vec<Isometry3<f64>> = path.to_vec();
     if !inserting {
         p.reverse();
     }
-    let above = |o: &Isometry3<f64>| (stud.inverse() * o).translation.z > length + ENTRY;
-    let Some(last_above) = p.iter().rposition(above) else {
-        return path.to_vec();
+    let height = |o: &Isometry3<f64>| (stud.inverse() * o).translation.z;
+    let (first_on, rise) = match p.iter().rposition(|o| height(o) > length + ENTRY) {
+        Some(k) if k + 1 < p.len() => (k + 1, APPROACH),
+        // A removal whose path ends on the stud (the demonstrated interval it was learned from
+        // ends before the nut left the stud): the nut goes on up the axis until it is clear.
+        None if !inserting && !p.is_empty() => (0, length + ENTRY + APPROACH - height(&p[0])),
+        _ => return path.to_vec(),
     };
-    if last_above + 1 >= p.len() {
-        return path.to_vec();
-    }
     // The nut's turn about its axis is free on the round post, and CBiRRT lets it wander; one
     // turn for the whole path keeps the fingers at one heading, which the caller picks.
-    let yaw = p[last_above + 1].rotation.euler_angles().2;
+    let yaw = p[first_on].rotation.euler_angles().2;
     let untwisted = |o: &Isometry3<f64>| {
         let tilt = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &(o.rotation * Vector3::z())).unwrap_or_default();
         Isometry3::from_parts(o.translation, tilt * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw))
     };
-    let entry = untwisted(&p[last_above + 1]);
-    let top =
-        Isometry3::from_parts(Translation3::from(entry.translation.vector + stud.rotation * (Vector3::z() * APPROACH)), entry.rotation);
+    let entry = untwisted(&p[first_on]);
+    let top = Isometry3::from_parts(Translation3::from(entry.translation.vector + stud.rotation * (Vector3::z() * rise)), entry.rotation);
     let mut out = vec![top];
-    out.extend(p[last_above + 1..].iter().map(untwisted));
+    out.extend(p[first_on..].iter().map(untwisted));
     if !inserting {
         out.reverse();
     }
@@ -562,5 +610,36 @@ pub fn predicate_name(call: &PrimitiveCall) -> String {
         Primitive::Unscrew => format!("not nut_seated({t}, {r}) and held({t})"),
         Primitive::Hang => format!("tire_hung({t}, {r})"),
         Primitive::Unhang => format!("not tire_hung({t}, {r}) and held({t})"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn at(z: f64) -> Isometry3<f64> {
+        Isometry3::translation(0.0, 0.0, z)
+    }
+
+    #[test]
+    fn along_axis_straightens_the_free_part_and_finishes_a_removal_cut_short() {
+        let (stud, length) = (Isometry3::translation(0.1, 0.2, 0.3), 0.045);
+        let on = |z: f64| stud * at(z);
+        // An insertion: the wandering part above the tip becomes one line along the axis.
+        let wander = Isometry3::translation(0.03, 0.0, 0.0) * on(0.09);
+        let path = [wander, on(0.05), on(0.04), on(0.0)];
+        let out = along_axis(&path, &stud, length, true);
+        assert_eq!(out.len(), 3);
+        let top = stud.inverse() * out[0];
+        assert!(top.translation.vector.xy().norm() < 1e-12, "{top:?}");
+        assert!((top.translation.z - (0.04 + APPROACH)).abs() < 1e-12, "{top:?}");
+        // A removal that ends 30 mm up the 45 mm stud goes on up to APPROACH above the tip.
+        let out = along_axis(&[on(0.0), on(0.01), on(0.03)], &stud, length, false);
+        assert_eq!(out.len(), 4);
+        let end = stud.inverse() * out[3];
+        assert!((end.translation.z - (length + ENTRY + APPROACH)).abs() < 1e-12, "{end:?}");
+        // An insertion that starts on the stud is kept whole.
+        let kept = [on(0.03), on(0.0)];
+        assert_eq!(along_axis(&kept, &stud, length, true), kept.to_vec());
     }
 }

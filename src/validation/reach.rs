@@ -139,7 +139,8 @@ fn base_candidates(current: &BasePose, target: (f64, f64)) -> Vec<BasePose> {
 }
 
 /// The base pose and joint path for the fingertip poses `tips`: the first candidate base
-/// from which every pose is reached, whose first configuration is collision-free under
+/// (preferring those that keep [`BASE_CLEARANCE`](super::collision::BASE_CLEARANCE) from
+/// the scene) from which every pose is reached, whose first configuration is collision-free under
 /// `checker` and every [`PATH_CHECK_EVERY`]th one along the path under `path_checker`
 /// (the robot's links against the scene without the object the path handles, which touches
 /// the fingers and, at the end, the part it goes onto).
@@ -154,17 +155,27 @@ pub fn place_base(
     let first = tips.first().ok_or_else(|| Failure::new(FailureClass::Ik, "empty gripper path"))?;
     let seeds = [current.arm, FORWARD, CANDLE];
     let mut collided = None;
+    let mut tight = None;
     for b in base_candidates(&current.base, (first.translation.x, first.translation.y)) {
+        let clear = checker.base_clear(&b);
+        if !clear && tight.is_some() {
+            continue;
+        }
         let Some(p) = solve_path(model, tips, &b, &seeds, spin_free_from) else {
             continue;
         };
         let hit = checker
             .collision(&p.config(0))
             .or_else(|| (1..p.arm.len()).step_by(PATH_CHECK_EVERY).find_map(|k| path_checker.collision(&p.config(k))));
-        match hit {
-            None => return Ok(p),
-            Some(hit) => collided = Some(hit),
+        match (hit, clear) {
+            (None, true) => return Ok(p),
+            (None, false) => tight = Some(p),
+            (Some(hit), _) => collided = Some(hit),
         }
+    }
+    // No base pose keeps its clearance: the nearest that is free will do.
+    if let Some(p) = tight {
+        return Ok(p);
     }
     Err(Failure::new(
         FailureClass::Ik,

@@ -81,9 +81,51 @@ pub fn plan_variant<F: Feasibility>(
             points.push(*start);
             points.extend(learned.waypoints.iter().copied());
             points.push(*goal);
+            for k in 1..points.len().saturating_sub(1) {
+                // Only a waypoint on its legs' TSRs that is blocked here: one off them is refused.
+                let on_legs = [&legs[k - 1], &legs[k]].iter().all(|l| l.max_distance(&points[k]) <= params.constraint_tolerance);
+                if on_legs && !crate::plan::validity::Validity::state_free(feasibility, &points[k]) {
+                    if let Some(p) = free_waypoint(space, feasibility, &legs[k - 1], &legs[k], &points[k], params, &mut rng) {
+                        points[k] = p;
+                    }
+                }
+            }
             plan_through(space, feasibility, &legs, &points, &mut UniformSampler, params, should_stop, &mut rng)
         }
     }
+}
+
+/// Attempts [`free_waypoint`] makes.
+pub const WAYPOINT_TRIES: usize = 400;
+/// The largest move of a waypoint by [`free_waypoint`] (m, and rad about any axis).
+pub const WAYPOINT_REACH: (f64, f64) = (0.004, 0.05);
+
+/// A collision-free pose near the demonstrated boundary pose `waypoint` that lies in both legs
+/// it joins (`before` and `after`), or `None`: in a scene other than the demonstration's, a
+/// part can stand a fraction of a millimetre from where it stood then (a hung wheel's hole
+/// around the stud), and the demonstrated pose itself may touch it. Random moves of growing
+/// size up to [`WAYPOINT_REACH`], each projected onto both legs' TSRs and checked.
+fn free_waypoint<F: Feasibility, R: rand::Rng + ?Sized>(
+    space: &Se3Space,
+    feasibility: &F,
+    before: &TsrSet,
+    after: &TsrSet,
+    waypoint: &Isometry3<f64>,
+    params: &PlannerParams,
+    rng: &mut R,
+) -> Option<Isometry3<f64>> {
+    use crate::plan::projector::Projector as _;
+    use crate::plan::space::ConfigurationSpace as _;
+    use crate::plan::validity::Validity as _;
+    let both = TsrSet { tsrs: before.tsrs.iter().chain(&after.tsrs).cloned().collect(), tolerance: before.tolerance.min(after.tolerance) };
+    (1..=WAYPOINT_TRIES).find_map(|k| {
+        let scale = k as f64 / WAYPOINT_TRIES as f64;
+        let moved = crate::tsr::explore::perturb(waypoint, WAYPOINT_REACH.0 * scale, WAYPOINT_REACH.1 * scale, rng);
+        let p = both.closest(&moved)?;
+        let inside = before.violation(&p) <= params.constraint_tolerance && after.violation(&p) <= params.constraint_tolerance;
+        let near = (p.translation.vector - waypoint.translation.vector).norm() <= WAYPOINT_REACH.0;
+        (inside && near && space.contains(&p) && feasibility.state_free(&p)).then_some(p)
+    })
 }
 
 #[cfg(test)]
@@ -176,6 +218,41 @@ mod tests {
         bad.waypoints[1] = Isometry3::translation(0.0, 0.1, 0.1) * bad.waypoints[1];
         let err = plan_variant(Variant::Guiding, &space(), &scene, &bad, &params, &bridge, &|| false, 0).unwrap_err();
         assert!(matches!(err, PlanError::ConstraintViolated { ref what, .. } if what == "waypoint 2"), "{err:?}");
+    }
+
+    #[test]
+    fn a_waypoint_blocked_in_the_new_scene_moves_to_a_free_pose_in_both_legs() {
+        // Something now stands 0.5 mm around demonstrated waypoint 1: it is refused as it is,
+        // and the planner moves it within its two legs' TSRs and plans through.
+        struct Blocked<'a> {
+            inner: &'a PegSlot,
+            at: Vector3<f64>,
+        }
+        impl Blocked<'_> {
+            fn clear(&self, p: &Isometry3<f64>) -> bool {
+                (p.translation.vector - self.at).norm() > 5e-4
+            }
+        }
+        impl Feasibility for Blocked<'_> {
+            fn pose_free(&self, p: &Isometry3<f64>) -> bool {
+                self.clear(p) && self.inner.pose_free(p)
+            }
+            fn motion_free(&self, a: &Isometry3<f64>, b: &Isometry3<f64>) -> bool {
+                self.inner.motion_free(a, b) && (0..=20).all(|i| self.clear(&space().interpolate(a, b, i as f64 / 20.0)))
+            }
+        }
+        let (scene, learned) = learned();
+        let w = learned.waypoints[0];
+        let blocked = Blocked { inner: &scene, at: w.translation.vector };
+        assert!(!blocked.pose_free(&w));
+        let params = PlannerParams { max_iterations: 300, ..Default::default() };
+        let out =
+            plan_variant(Variant::PoseAndGuiding, &space(), &blocked, &learned, &params, &BridgeParams::default(), &|| false, 3).unwrap();
+        let path = out.path.expect("a path through the moved waypoint");
+        let legs = leg_constraints(&learned, true);
+        let near = |p: &Isometry3<f64>| (p.translation.vector - w.translation.vector).norm() <= WAYPOINT_REACH.0 + 1e-9;
+        assert!(path.iter().any(|p| near(p) && legs[0].max_distance(p) < 1e-6 && legs[1].max_distance(p) < 1e-6), "no moved waypoint");
+        assert!(path.iter().all(|p| blocked.pose_free(p)));
     }
 
     #[test]
