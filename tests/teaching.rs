@@ -78,6 +78,9 @@ fn the_study_reports_simulated_teachers_and_supports_the_hypotheses() {
     assert!(ok && stdout.contains("32 simulated teachers") && stdout.contains("H4 supported"), "{stdout}");
     let (_, err, ok) = slhap(&["study", "--teachers", "3"]);
     assert!(!ok && err.contains("--teachers 3"), "{err}");
+    // The hypothesis tests need three per condition: five teachers are refused up front.
+    let (_, err, ok) = slhap(&["study", "--teachers", "5"]);
+    assert!(!ok && err.contains("--teachers 5: expected at least 6"), "{err}");
 }
 
 #[test]

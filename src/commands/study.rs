@@ -24,21 +24,22 @@ pub struct StudyArgs {
     /// Print the whole result as JSON instead of the table.
     #[arg(long)]
     json: bool,
-    /// Where to draw Fig. 3 (SVG).
-    #[arg(long, default_value = "study_fig3.svg")]
+    /// Where to draw Fig. 3 (SVG); its folder is made if missing.
+    #[arg(long, default_value = "out/study_fig3.svg")]
     plot: PathBuf,
 }
 
 /// Runs `slhap study`.
 pub fn run(a: StudyArgs) -> anyhow::Result<()> {
-    if a.teachers < 4 {
-        return Err(UsageError(format!("--teachers {}: expected at least 4 (two per condition)", a.teachers)).into());
+    // The hypothesis tests need three teachers per condition.
+    if a.teachers < 6 {
+        return Err(UsageError(format!("--teachers {}: expected at least 6 (three per condition)", a.teachers)).into());
     }
     let no_suggestions = a.no_suggestions.unwrap_or((a.teachers * 15 + 16) / 32);
-    if no_suggestions < 2 || no_suggestions + 2 > a.teachers {
+    if no_suggestions < 3 || no_suggestions + 3 > a.teachers {
         return Err(UsageError(format!(
-            "--no-suggestions {no_suggestions}: expected between 2 and {} so each condition has two teachers",
-            a.teachers - 2
+            "--no-suggestions {no_suggestions}: expected between 3 and {} so each condition has three teachers",
+            a.teachers - 3
         ))
         .into());
     }
@@ -46,6 +47,9 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
     let t = std::time::Instant::now();
     let r = run_study(&TireRotation::four_hub_car(), &config)?;
     let seconds = t.elapsed().as_secs_f64();
+    if let Some(dir) = a.plot.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| UsageError(format!("--plot {}: cannot make its folder: {e}", a.plot.display())))?;
+    }
     crate::plots::study::draw(&r, &a.plot)?;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&r)?);
