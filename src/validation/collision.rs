@@ -212,9 +212,15 @@ impl RobotChecker {
     /// Whether the straight joint-space motion from `a` to `b` is free, checked every
     /// [`MOTION_RESOLUTION`] (endpoint `b` included, `a` not).
     pub fn motion_free(&self, a: &Config, b: &Config) -> bool {
-        let n = (a.distance(b) / MOTION_RESOLUTION).ceil().max(1.0) as usize;
-        (1..=n).all(|k| self.free(&a.lerp(b, k as f64 / n as f64)))
+        straight_free(a, b, |c| self.free(c))
     }
+}
+
+/// Whether every configuration `free` accepts along the straight joint-space motion from `a`
+/// to `b`, checked every [`MOTION_RESOLUTION`] (endpoint `b` included, `a` not).
+fn straight_free(a: &Config, b: &Config, free: impl Fn(&Config) -> bool) -> bool {
+    let n = (a.distance(b) / MOTION_RESOLUTION).ceil().max(1.0) as usize;
+    (1..=n).all(|k| free(&a.lerp(b, k as f64 / n as f64)))
 }
 
 /// How much closer than the nearer end of a move a base may come to the scene (m): the
@@ -240,8 +246,7 @@ impl ClearanceKeeping<'_> {
 
     /// Whether the straight motion from `a` to `b` is, checked as [`RobotChecker::motion_free`].
     pub fn motion_free(&self, a: &Config, b: &Config) -> bool {
-        let n = (a.distance(b) / MOTION_RESOLUTION).ceil().max(1.0) as usize;
-        (1..=n).all(|k| self.free(&a.lerp(b, k as f64 / n as f64)))
+        straight_free(a, b, |c| self.free(c))
     }
 }
 

@@ -298,11 +298,10 @@ impl Execution {
         Err(last.unwrap_or_else(|| Failure::new(FailureClass::Ik, "no grasp")))
     }
 
-    /// Plans the object path of `learned` (in the reference's frame) from its start to its goal
-    /// with CBiRRT (pose and guiding TSRs) in the live scene (the robot left out).
-    fn object_path(&mut self, object: ObjectId, learned: &LearnedTsr) -> Result<Vec<Isometry3<f64>>, Failure> {
+    /// Plans the object path of `learned` (mapped into this world) from its start to its goal
+    /// with CBiRRT (pose and guiding TSRs) against `feas`, the live scene without the robot.
+    fn object_path(&mut self, feas: &pt::SceneFeasibility, learned: &LearnedTsr) -> Result<Vec<Isometry3<f64>>, Failure> {
         let t = std::time::Instant::now();
-        let feas = pt::feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
         let space = pt::space_for(&learned.start, &learned.goal, pt::ROTATION_WEIGHT)
             .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
         let mut params = PlannerParams { max_iterations: OBJECT_ITERATIONS, ..PlannerParams::default() };
@@ -310,7 +309,7 @@ impl Execution {
         let deadline = std::time::Instant::now() + std::time::Duration::from_secs_f64(OBJECT_TIME_LIMIT);
         let stop = || std::time::Instant::now() >= deadline;
         let seed = self.next_seed();
-        let out = plan_variant(PlanVariant::PoseAndGuiding, &space, &feas, learned, &params, &BridgeParams::default(), &stop, seed)
+        let out = plan_variant(PlanVariant::PoseAndGuiding, &space, feas, learned, &params, &BridgeParams::default(), &stop, seed)
             .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("CBiRRT: {e}")));
         self.planning += t.elapsed().as_secs_f64();
         match out?.path {
@@ -319,23 +318,18 @@ impl Execution {
         }
     }
 
-    /// The insertion chain `learned` (in the reference's frame) mapped onto `reference` in this
-    /// world, raised along the reference's axis as far as its goal is in something that was not
-    /// there in the demonstration: a nut screwed on where the demonstrated nut went onto a bare
-    /// stud seats on the hung wheel, 1–30 mm higher.
-    fn seated_on(&self, object: ObjectId, reference: ObjectId, learned: &LearnedTsr) -> Result<LearnedTsr, Failure> {
+    /// The insertion chain `learned` (in the reference's frame) mapped onto the reference at
+    /// `at`, raised along the reference's axis as far as its goal is in something that was not
+    /// there in the demonstration (`feas`: the moving object against this world): a nut screwed
+    /// on where the demonstrated nut went onto a bare stud seats on the hung wheel, 1–30 mm
+    /// higher.
+    fn seated_on(feas: &pt::SceneFeasibility, at: &Isometry3<f64>, learned: &LearnedTsr) -> Result<LearnedTsr, Failure> {
         use slhap_learning::tsr::feasibility::Feasibility as _;
-        let at = self.world.object_pose(reference);
-        let l = learned.transformed(&at);
-        let feas = pt::feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
-        if feas.pose_free(&l.goal) {
-            return Ok(l);
-        }
-        let lifted = |dz: f64| learned.transformed(&(at * Translation3::new(0.0, 0.0, dz)));
-        (1..=SEAT_STEPS)
+        let raised = |dz: f64| at * Translation3::new(0.0, 0.0, dz);
+        (0..=SEAT_STEPS)
             .map(|k| k as f64 * SEAT_STEP)
-            .find(|dz| feas.pose_free(&lifted(*dz).goal))
-            .map(|dz| lifted(dz + SEAT_STEP))
+            .find(|dz| feas.pose_free(&(raised(*dz) * learned.goal)))
+            .map(|dz| learned.transformed(&raised(if dz > 0.0 { dz + SEAT_STEP } else { 0.0 })))
             .ok_or_else(|| Failure::new(FailureClass::PlanningTimeOut, "the learned goal is in collision, and stays so raised 30 mm"))
     }
 
@@ -406,12 +400,14 @@ impl Execution {
                 let learned = learned.ok_or_else(|| Failure::new(FailureClass::PlanningTimeOut, "no learned TSR"))?;
                 let is_nut = matches!(call.primitive, Primitive::Screw | Primitive::Unscrew);
                 let inserting = matches!(call.primitive, Primitive::Screw | Primitive::Hang);
-                let l = if inserting {
-                    self.seated_on(object, reference, learned)?
-                } else {
-                    learned.transformed(&self.world.object_pose(reference))
-                };
-                let planned = self.object_path(object, &l)?;
+                // One frozen scene for the object serves the seat search and the planner.
+                let t = std::time::Instant::now();
+                let feas =
+                    pt::feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
+                self.planning += t.elapsed().as_secs_f64();
+                let at = self.world.object_pose(reference);
+                let l = if inserting { Self::seated_on(&feas, &at, learned)? } else { learned.transformed(&at) };
+                let planned = self.object_path(&feas, &l)?;
                 let dense = match (is_nut, &self.world.scene().get(reference).shape) {
                     (true, slhap_sim::scene::ShapeSpec::Stud { length, .. }) => {
                         densify(&along_axis(&planned, &self.world.object_pose(reference), *length, inserting))

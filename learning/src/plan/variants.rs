@@ -114,7 +114,6 @@ fn free_waypoint<F: Feasibility, R: rand::Rng + ?Sized>(
     params: &PlannerParams,
     rng: &mut R,
 ) -> Option<Isometry3<f64>> {
-    use crate::plan::projector::Projector as _;
     use crate::plan::space::ConfigurationSpace as _;
     use crate::plan::validity::Validity as _;
     let both = TsrSet { tsrs: before.tsrs.iter().chain(&after.tsrs).cloned().collect(), tolerance: before.tolerance.min(after.tolerance) };
@@ -122,7 +121,7 @@ fn free_waypoint<F: Feasibility, R: rand::Rng + ?Sized>(
         let scale = k as f64 / WAYPOINT_TRIES as f64;
         let moved = crate::tsr::explore::perturb(waypoint, WAYPOINT_REACH.0 * scale, WAYPOINT_REACH.1 * scale, rng);
         let p = both.closest(&moved)?;
-        let inside = before.violation(&p) <= params.constraint_tolerance && after.violation(&p) <= params.constraint_tolerance;
+        let inside = [before, after].iter().all(|l| l.max_distance(&p) <= params.constraint_tolerance);
         let near = (p.translation.vector - waypoint.translation.vector).norm() <= WAYPOINT_REACH.0;
         (inside && near && space.contains(&p) && feasibility.state_free(&p)).then_some(p)
     })
