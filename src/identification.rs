@@ -100,11 +100,20 @@ pub struct UserResult {
     /// Per primitive (as in the identification), what each occurrence's
     /// narration said and where it is.
     pub narrated: Vec<Vec<slhap_learning::identify::NarratedOccurrence>>,
+    /// Narrations the plan does not confirm, left out.
+    pub unreconciled: Vec<slhap_learning::identify::Unreconciled>,
+    /// The baselines' evaluations (narration-only, GrammarViz alone), when asked for.
+    pub baselines: Vec<Evaluation>,
 }
 
 /// Runs `variants` of the identification for every user (in parallel) and
-/// scores them.
-pub fn identify_users(users: &[UserData], config: &IdentifyConfig, variants: &[Variant]) -> anyhow::Result<Vec<UserResult>> {
+/// scores them; with `baselines` also the narration-only and GrammarViz-alone rows.
+pub fn identify_users(
+    users: &[UserData],
+    config: &IdentifyConfig,
+    variants: &[Variant],
+    baselines: bool,
+) -> anyhow::Result<Vec<UserResult>> {
     users
         .par_iter()
         .map(|u| {
@@ -122,25 +131,55 @@ pub fn identify_users(users: &[UserData], config: &IdentifyConfig, variants: &[V
                     Ok((id, ev))
                 })
                 .collect::<anyhow::Result<Vec<_>>>()?;
+            let mut base = Vec::new();
+            if baselines {
+                let err = |e: identify::IdentifyError| anyhow::anyhow!("user {}: {e}", u.user);
+                base.push(
+                    identify::evaluate_picks(identify::Method::NarrationOnly, &identify::narration_only(&input), &truth).map_err(err)?,
+                );
+                let found = identify::grammarviz_alone(&refs, &input, config).map_err(err)?;
+                let names: Vec<String> = found.iter().map(|f| f.primitive.clone()).collect();
+                let chosen: Vec<_> = found.iter().flat_map(|f| f.chosen.iter().cloned()).collect();
+                let all: Vec<_> = found.into_iter().flat_map(|f| f.all).collect();
+                base.push(identify::evaluate_detections(&names, &chosen, &all, &truth).map_err(err)?);
+            }
             let plans = u.demos.iter().map(|d| d.meta.steps.iter().map(|c| c.primitive.abbrev().to_string()).collect()).collect();
-            Ok(UserResult { user: u.user.clone(), truth, results, plans, narrated: input.narrated })
+            Ok(UserResult {
+                user: u.user.clone(),
+                truth,
+                results,
+                plans,
+                narrated: input.narrated,
+                unreconciled: input.unreconciled,
+                baselines: base,
+            })
         })
         .collect()
 }
 
 /// Reads every recording under `args` and identifies with every variant.
-pub fn identify_paths(args: &[PathBuf], config: &IdentifyConfig, variants: &[Variant]) -> anyhow::Result<(Vec<UserResult>, f64, f64)> {
+pub fn identify_paths(
+    args: &[PathBuf],
+    config: &IdentifyConfig,
+    variants: &[Variant],
+    baselines: bool,
+) -> anyhow::Result<(Vec<UserResult>, f64, f64)> {
     let files = mcap_files(args)?;
     let users = load_users(&files)?;
     let demo_seconds: f64 = users.iter().flat_map(|u| u.demos.iter()).map(|d| d.duration()).sum();
     let t = std::time::Instant::now();
-    let results = identify_users(&users, config, variants)?;
+    let results = identify_users(&users, config, variants, baselines)?;
     Ok((results, t.elapsed().as_secs_f64(), demo_seconds))
 }
 
 /// The evaluations of variant slot `k` across users.
 pub fn evaluations(results: &[UserResult], k: usize) -> Vec<Evaluation> {
     results.iter().filter_map(|r| r.results.get(k).map(|(_, e)| e.clone())).collect()
+}
+
+/// Every evaluation of every user: the variants and the baselines (for Table II).
+pub fn all_evaluations(results: &[UserResult]) -> Vec<Evaluation> {
+    results.iter().flat_map(|r| r.results.iter().map(|(_, e)| e.clone()).chain(r.baselines.iter().cloned())).collect()
 }
 
 /// Generates the default dataset at each position-noise level (mm; rotation
@@ -161,7 +200,7 @@ pub fn noise_sweep(levels: &[f64], users: usize, seed: u64) -> anyhow::Result<Ve
         };
         let dir = std::env::temp_dir().join(format!("slhap-noise-{}-{mm}", std::process::id()));
         crate::dataset::generate_default(users, seed, &DemoConfig { noise, ..DemoConfig::default() }, &dir, true)?;
-        let (results, _, _) = identify_paths(std::slice::from_ref(&dir), &IdentifyConfig::default(), &[Variant::AbcdeDensity])?;
+        let (results, _, _) = identify_paths(std::slice::from_ref(&dir), &IdentifyConfig::default(), &[Variant::AbcdeDensity], false)?;
         let _ = std::fs::remove_dir_all(&dir);
         let t = identify::table(&evaluations(&results, 0));
         points.push(crate::plots::identification::NoisePoint {

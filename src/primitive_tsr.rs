@@ -446,6 +446,7 @@ pub fn cases_for_user(user: &crate::identification::UserData, primitives: &[Prim
                 std::slice::from_ref(user),
                 &config,
                 &[slhap_learning::identify::Variant::AbcdeDensity],
+                false,
             )?;
             let r = &results[0];
             let (id, _) = &r.results[0];

@@ -91,7 +91,7 @@ impl EpisodeRecorder {
             user: "agent".into(),
             user_style: BTreeMap::new(),
             seed: core.reset_seed().unwrap_or(core.episode_seed()),
-            noise: NoiseParams { position_sd: 0.0, rotation_sd: 0.0, drop_probability: 0.0, rate_hz: 1.0 / dt, narration_jitter: 0.0 },
+            noise: NoiseParams::none(1.0 / dt),
             scene: scene.name.clone(),
             generator: format!("slhap-env-py {}", env!("CARGO_PKG_VERSION")),
             extra,

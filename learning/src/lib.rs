@@ -11,10 +11,12 @@
 //! - [`plan`]: RRT-Connect, bridge sampling and CBiRRT.
 //! - [`relevance`]: the relevance-template recommender for the youBot
 //!   *move* primitive.
+//! - [`track`]: motion-capture tracks with single-frame outliers removed.
 #![warn(missing_docs)]
 
 pub mod hierarchy;
 pub mod identify;
 pub mod plan;
 pub mod relevance;
+pub mod track;
 pub mod tsr;

@@ -4,7 +4,7 @@
 
 use crate::time::Stamp;
 use serde::{Deserialize, Serialize};
-use slhap_sim::demonstration::{FeatureSnapshot, JointStateSample, PrimitiveSpan, SnapshotPhase, Utterance};
+use slhap_sim::demonstration::{FeatureSnapshot, JointStateSample, NarrationTruth, PrimitiveSpan, SnapshotPhase, Utterance};
 use slhap_sim::task::{Primitive, PrimitiveCall};
 use std::collections::BTreeMap;
 
@@ -54,6 +54,11 @@ struct SpanOut<'a> {
     end_band: [f64; 2],
     essential: [f64; 2],
     corrections: u32,
+    transition_start: f64,
+    false_starts: u32,
+    regrasps: u32,
+    hesitations: u32,
+    narration: &'a NarrationTruth,
 }
 
 #[derive(Deserialize)]
@@ -69,6 +74,17 @@ struct SpanIn {
     end_band: [f64; 2],
     essential: [f64; 2],
     corrections: u32,
+    // Fields added with the realistic demonstrator: absent in older files.
+    #[serde(default)]
+    transition_start: f64,
+    #[serde(default)]
+    false_starts: u32,
+    #[serde(default)]
+    regrasps: u32,
+    #[serde(default)]
+    hesitations: u32,
+    #[serde(default)]
+    narration: NarrationTruth,
 }
 
 #[derive(Serialize)]
@@ -175,6 +191,7 @@ pub(crate) fn encode_span(buf: &mut Vec<u8>, s: &PrimitiveSpan, log_time: u64) -
     finite_all("start_band", &s.start_band)?;
     finite_all("end_band", &s.end_band)?;
     finite_all("essential", &s.essential)?;
+    finite("transition_start", s.transition_start)?;
     let msg = SpanOut {
         timestamp: Stamp::from_nanos(log_time),
         index: s.index,
@@ -186,6 +203,11 @@ pub(crate) fn encode_span(buf: &mut Vec<u8>, s: &PrimitiveSpan, log_time: u64) -
         end_band: s.end_band,
         essential: s.essential,
         corrections: s.corrections,
+        transition_start: s.transition_start,
+        false_starts: s.false_starts,
+        regrasps: s.regrasps,
+        hesitations: s.hesitations,
+        narration: &s.narration,
     };
     to_buf(buf, &msg)
 }
@@ -203,6 +225,11 @@ pub(crate) fn decode_span(data: &[u8], log_time: u64) -> Result<PrimitiveSpan, S
         end_band: m.end_band,
         essential: m.essential,
         corrections: m.corrections,
+        transition_start: m.transition_start,
+        false_starts: m.false_starts,
+        regrasps: m.regrasps,
+        hesitations: m.hesitations,
+        narration: m.narration,
     })
 }
 
@@ -297,7 +324,20 @@ mod tests {
             end_band: [4.25, 4.75],
             essential: [2.0, 3.0],
             corrections: 2,
+            transition_start: 0.5,
+            false_starts: 1,
+            regrasps: 0,
+            hesitations: 2,
+            narration: NarrationTruth::WrongReference { said: "right hub stud 1".into() },
         };
+        let mut buf = Vec::new();
+        encode_span(&mut buf, &s, 1_250_000_000).unwrap();
+        assert_eq!(decode_span(&buf, 1_250_000_000).unwrap(), s);
+        // A span written before these fields existed still reads.
+        let old = br#"{"timestamp":{"sec":1,"nsec":250000000},"index":3,"primitive":"Screw","args":{"target":"nut 1","reference":"left hub stud 2"},"start":1.25,"end":4.5,"start_band":[1.0,1.5],"end_band":[4.25,4.75],"essential":[2.0,3.0],"corrections":2}"#;
+        let read = decode_span(old, 1_250_000_000).unwrap();
+        assert_eq!((read.false_starts, &read.narration), (0, &NarrationTruth::Spoken));
+        let s = PrimitiveSpan { narration: NarrationTruth::Skipped, ..s };
         let mut buf = Vec::new();
         encode_span(&mut buf, &s, 1_250_000_000).unwrap();
         assert_eq!(decode_span(&buf, 1_250_000_000).unwrap(), s);

@@ -214,9 +214,21 @@ pub const JSON_SCHEMA_PRIMITIVE_SPAN: &str = r##"{
     "start_band": {"$ref": "#/$defs/interval"},
     "end_band": {"$ref": "#/$defs/interval"},
     "essential": {"$ref": "#/$defs/interval"},
-    "corrections": {"type": "integer", "minimum": 0, "description": "Jams noticed and corrected"}
+    "corrections": {"type": "integer", "minimum": 0, "description": "Jams noticed and corrected"},
+    "transition_start": {"type": "number", "description": "When the hand set off for this primitive (s)"},
+    "false_starts": {"type": "integer", "minimum": 0, "description": "Times the hand first headed for a wrong object in the transition"},
+    "regrasps": {"type": "integer", "minimum": 0, "description": "Grasps let go and taken again in the core"},
+    "hesitations": {"type": "integer", "minimum": 0, "description": "Motions in the core stopped part way and resumed"},
+    "narration": {
+      "description": "What the narration of this primitive said: spoken as performed, a wrong reference object, or nothing",
+      "oneOf": [
+        {"type": "object", "properties": {"kind": {"const": "spoken"}}, "required": ["kind"], "additionalProperties": false},
+        {"type": "object", "properties": {"kind": {"const": "wrong_reference"}, "said": {"type": "string"}}, "required": ["kind", "said"], "additionalProperties": false},
+        {"type": "object", "properties": {"kind": {"const": "skipped"}}, "required": ["kind"], "additionalProperties": false}
+      ]
+    }
   },
-  "required": ["timestamp", "index", "primitive", "args", "start", "end", "start_band", "end_band", "essential", "corrections"],
+  "required": ["timestamp", "index", "primitive", "args", "start", "end", "start_band", "end_band", "essential", "corrections", "transition_start", "false_starts", "regrasps", "hesitations", "narration"],
   "additionalProperties": false,
   "$defs": {
     "time": {"type": "object", "properties": {"sec": {"type": "integer", "minimum": 0, "maximum": 4294967295}, "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999}}, "required": ["sec", "nsec"], "additionalProperties": false},

@@ -85,6 +85,11 @@ pub(crate) fn demo_metadata(
             ("drop_probability", n.drop_probability),
             ("rate_hz", n.rate_hz),
             ("narration_jitter", n.narration_jitter),
+            ("drift_sd", n.drift_sd),
+            ("drift_time", n.drift_time),
+            ("occlusions_per_minute", n.occlusions_per_minute),
+            ("outlier_probability", n.outlier_probability),
+            ("misnarration_rate", n.misnarration_rate),
         ],
     )?;
     let mut m = BTreeMap::new();

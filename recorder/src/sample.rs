@@ -6,8 +6,8 @@
 
 use nalgebra::{Isometry3, Vector3};
 use slhap_sim::demonstration::{
-    DemoMeta, Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, NoiseParams, PrimitiveSpan, RecordKind, SnapshotPhase,
-    Utterance, VisualKind, VisualShape,
+    DemoMeta, Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, NarrationTruth, NoiseParams, PrimitiveSpan, RecordKind,
+    SnapshotPhase, Utterance, VisualKind, VisualShape,
 };
 use slhap_sim::task::{Primitive, PrimitiveCall, phrasings, render_narration};
 use std::collections::BTreeMap;
@@ -122,6 +122,11 @@ pub fn sample_demonstration(seed: u64, frames: usize) -> Demonstration {
             end_band: [end - 0.1, end + 0.2],
             essential: [start + 0.3, end - 0.25],
             corrections: (mix(seed ^ (i as u64 + 77)) % 3) as u32,
+            transition_start: (start - 0.5).max(0.0),
+            false_starts: (mix(seed ^ (i as u64 + 78)) % 2) as u32,
+            regrasps: 0,
+            hesitations: (mix(seed ^ (i as u64 + 79)) % 2) as u32,
+            narration: if i == 1 { NarrationTruth::WrongReference { said: "right hub stud 3".into() } } else { NarrationTruth::Spoken },
         });
     }
     let joint_names: Vec<String> = (1..=5).map(|i| format!("arm_joint_{i}")).collect();

@@ -254,7 +254,7 @@ pub fn import_snapshots(initial: &SnapshotJson<'_>, final_states: &SnapshotJson<
         user_style: BTreeMap::new(),
         seed: 0,
         // Real data: no synthetic noise was added.
-        noise: NoiseParams { position_sd: 0.0, rotation_sd: 0.0, drop_probability: 0.0, rate_hz: 0.0, narration_jitter: 0.0 },
+        noise: NoiseParams::none(0.0),
         scene: String::new(),
         generator: format!("slhap-recorder {} import-snapshots", env!("CARGO_PKG_VERSION")),
         extra,

@@ -4,7 +4,9 @@
 //! no recorded frame shows parts interpenetrating.
 
 use slhap_sim::Scene;
-use slhap_sim::demonstration::{DemoConfig, DemoError, Demonstration, NoiseParams, UserStyle, deepest_interpenetration, demonstrate};
+use slhap_sim::demonstration::{
+    DemoConfig, DemoError, Demonstration, NarrationTruth, NoiseParams, UserStyle, deepest_interpenetration, demonstrate,
+};
 use slhap_sim::task::{Plan, PlanError, parse_narration};
 
 fn run(plan: &str, user: usize, seed: u64, noise: NoiseParams) -> Result<Demonstration, DemoError> {
@@ -24,16 +26,22 @@ fn main1_is_demonstrated_with_narration_and_ground_truth() {
     let mut prev_end = 0.0;
     for (span, utt) in d.ground_truth.iter().zip(&d.narration) {
         assert_eq!(span.call, utt.call);
+        assert_eq!(span.narration, NarrationTruth::Spoken);
         assert_eq!(parse_narration(&utt.text, &names).unwrap(), span.call, "{}", utt.text);
-        assert!(span.start >= prev_end && span.start < span.end, "{span:?}");
+        assert!(span.transition_start >= prev_end && span.transition_start < span.start && span.start < span.end, "{span:?}");
         assert!(
             span.essential[0] >= span.start - 1e-9 && span.essential[1] <= span.end + 1e-9 && span.essential[0] < span.essential[1],
             "{span:?}"
         );
         assert!(span.start_band[0] <= span.start && span.start <= span.start_band[1]);
-        assert!(utt.onset >= prev_end && utt.onset < span.start, "utterance {} at {} for core from {}", utt.text, utt.onset, span.start);
         prev_end = span.end;
     }
+    // Utterances in plan order, one at a time, all within the recording.
+    for w in d.narration.windows(2) {
+        assert!(w[1].onset >= w[0].onset + w[0].duration, "{:?} overlaps {:?}", w[0], w[1]);
+    }
+    let last = d.narration.last().unwrap();
+    assert!(last.onset + last.duration <= d.frames.last().unwrap().time);
     // 100 Hz with ~1 % dropped frames.
     let expected = d.duration() * 100.0;
     assert!(d.frames.len() as f64 > 0.97 * expected && (d.frames.len() as f64) < expected + 1.5);
@@ -99,7 +107,7 @@ reference = "left hub"
 #[test]
 fn no_recorded_frame_interpenetrates() {
     let scene = Scene::default_scene().unwrap();
-    let clean = NoiseParams { position_sd: 0.0, rotation_sd: 0.0, drop_probability: 0.0, ..NoiseParams::default() };
+    let clean = NoiseParams::none(100.0);
     for (plan, user) in [("main1", 3), ("main2", 4)] {
         let d = run(plan, user, 21, clean).unwrap();
         let w = deepest_interpenetration(&d, &scene).unwrap();
@@ -136,4 +144,67 @@ fn move_demonstrations_reach_their_goals() {
             }
         }
     }
+}
+
+/// Issue 14 acceptance 3: narration is concurrent (some onsets fall inside
+/// cores, some before the transition starts), and occlusion gaps and
+/// outliers occur at their configured rates, measured from the recorded
+/// frames alone.
+#[test]
+fn narration_is_concurrent_and_the_tracker_fails_at_its_rates() {
+    let noise = NoiseParams { occlusions_per_minute: 4.0, outlier_probability: 0.002, ..NoiseParams::default() };
+    let (mut inside, mut before, mut total) = (0, 0, 0);
+    let (mut marker_minutes, mut gaps, mut frames_seen, mut jumps, mut dropped, mut expected_frames) = (0.0, 0, 0usize, 0, 0.0, 0.0);
+    for user in 0..6 {
+        let d = run("main1", user, 40 + user as u64, noise).expect("demonstration");
+        for (span, utt) in d.ground_truth.iter().zip(&d.narration) {
+            total += 1;
+            inside += usize::from(utt.onset > span.start && utt.onset < span.end);
+            before += usize::from(utt.onset < span.transition_start);
+        }
+        let markers = d.frame_names.len();
+        marker_minutes += markers as f64 * d.duration() / 60.0;
+        expected_frames += d.duration() * noise.rate_hz + 1.0;
+        dropped += d.duration() * noise.rate_hz + 1.0 - d.frames.len() as f64;
+        for k in 0..markers {
+            // Gaps: runs of frames where this marker is missing while another is tracked.
+            let mut open = false;
+            for f in &d.frames {
+                let missing = f.poses[k].is_none() && f.poses.iter().any(|p| p.is_some());
+                gaps += usize::from(missing && !open);
+                open = missing;
+            }
+            // Outliers: a sample over 15 mm off the line between its neighbours 10 ms away,
+            // further off than either neighbour is from its own (a jump also pulls its
+            // neighbours' lines half as far).
+            let dev: Vec<Option<f64>> = d
+                .frames
+                .windows(3)
+                .map(|w| {
+                    let (Some(a), Some(b), Some(c)) = (w[0].poses[k], w[1].poses[k], w[2].poses[k]) else { return None };
+                    (w[2].time - w[0].time <= 0.021)
+                        .then(|| (b.translation.vector - (a.translation.vector + c.translation.vector) / 2.0).norm())
+                })
+                .collect();
+            frames_seen += dev.iter().flatten().count();
+            for i in 0..dev.len() {
+                let Some(x) = dev[i] else { continue };
+                let around = [i.checked_sub(1).and_then(|j| dev[j]), dev.get(i + 1).copied().flatten()];
+                jumps += usize::from(x > 0.015 && around.iter().all(|n| n.is_none_or(|n| x > n)));
+            }
+        }
+    }
+    let gap_rate = gaps as f64 / marker_minutes;
+    let outlier_rate = jumps as f64 / frames_seen as f64;
+    println!(
+        "onsets inside cores {inside}/{total}, before the transition {before}/{total}; \
+         {gap_rate:.2} gaps per marker-minute (configured 4), outliers {outlier_rate:.5} per marker-frame (configured 0.002), \
+         {:.2} % frames dropped (configured 1 %)",
+        100.0 * dropped / expected_frames
+    );
+    assert!(inside >= total / 10 && before >= total / 20, "inside {inside}, before {before} of {total}");
+    assert!(inside + before < total, "some onsets fall in the transition");
+    assert!((3.3..=4.7).contains(&gap_rate), "{gap_rate}");
+    assert!((0.0014..=0.0026).contains(&outlier_rate), "{outlier_rate}");
+    assert!((0.005..0.015).contains(&(dropped / expected_frames)));
 }

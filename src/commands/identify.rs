@@ -5,7 +5,7 @@
 use crate::UsageError;
 use crate::identification::{evaluations, identify_paths};
 use clap::Args;
-use slhap_learning::identify::{IdentifyConfig, Table, Variant, table, variant_table};
+use slhap_learning::identify::{IdentifyConfig, Method, Table, Variant, VariantRow, table, variant_table};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
@@ -33,10 +33,19 @@ pub struct IdentifyArgs {
     /// Alphabet sizes of the sweep (default 3..7).
     #[arg(long, value_delimiter = ',')]
     alphabet: Option<Vec<usize>>,
-    /// How rule occurrences become intervals: common-runs (default) or
-    /// grammarviz.
+    /// How rule occurrences become intervals: common-runs or grammarviz
+    /// (default).
     #[arg(long)]
     intervals: Option<String>,
+    /// Z-normalisation threshold of SAX (m; default 0.01).
+    #[arg(long)]
+    threshold: Option<f64>,
+    /// Best-ranked candidates per primitive that enter step D (default 200; 0 = all).
+    #[arg(long)]
+    max_candidates: Option<usize>,
+    /// Node budget of step D's branch and bound (default 2000000).
+    #[arg(long)]
+    node_budget: Option<u64>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -69,6 +78,46 @@ pub fn table_text(t: &Table) -> Result<String, std::fmt::Error> {
     Ok(out)
 }
 
+/// Prints Table II's rows: method, steps, viable, error, and GrammarViz's false-positive rate.
+pub fn variant_rows_text(rows: &[VariantRow]) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    writeln!(out, "{:<17} {:<10} {:>13} {:>8} {:>16}  {}", "method", "steps", "viable", "", "error mean (sd)", "false positives")?;
+    for r in rows {
+        writeln!(
+            out,
+            "{:<17} {:<10} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})   {}",
+            r.method.name(),
+            r.steps,
+            r.all.viable,
+            r.all.total,
+            100.0 * r.all.viable_fraction(),
+            r.all.error_mean,
+            r.all.error_sd,
+            r.false_positive_rate.map(|f| format!("{:.0} %", 100.0 * f)).unwrap_or_else(|| "-".into())
+        )?;
+    }
+    Ok(out)
+}
+
+/// The baseline lines printed beside Table I: narration-only (and GrammarViz alone when run).
+pub fn baseline_text(rows: &[VariantRow]) -> Result<String, std::fmt::Error> {
+    let mut out = String::new();
+    for r in rows.iter().filter(|r| matches!(r.method, Method::NarrationOnly | Method::GrammarVizAlone)) {
+        writeln!(
+            out,
+            "baseline {:<17} {:>4} / {:<4} {:>6.1} %   {:.3} ({:.3}){}",
+            r.method.name(),
+            r.all.viable,
+            r.all.total,
+            100.0 * r.all.viable_fraction(),
+            r.all.error_mean,
+            r.all.error_sd,
+            r.false_positive_rate.map(|f| format!("   {:.0} % of its motif occurrences false positives", 100.0 * f)).unwrap_or_default()
+        )?;
+    }
+    Ok(out)
+}
+
 /// Runs `slhap identify`.
 pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
     let mut config = if a.as_published { IdentifyConfig::seed() } else { IdentifyConfig::default() };
@@ -81,6 +130,18 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
     if let Some(al) = &a.alphabet {
         config.sweep.alphabet_sizes = al.clone();
     }
+    if let Some(t) = a.threshold {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(UsageError(format!("--threshold {t}: expected a positive number of metres")).into());
+        }
+        config.sweep.threshold = t;
+    }
+    if let Some(m) = a.max_candidates {
+        config.max_candidates = m;
+    }
+    if let Some(n) = a.node_budget {
+        config.selection.node_budget = n;
+    }
     match a.intervals.as_deref() {
         None => {}
         Some("grammarviz") => config.sweep.intervals = slhap_learning::identify::rules::IntervalConvention::GrammarViz,
@@ -88,7 +149,8 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
         Some(other) => return Err(UsageError(format!("--intervals `{other}`: expected common-runs or grammarviz")).into()),
     }
     let variants: Vec<Variant> = if a.compare_variants { Variant::ALL.to_vec() } else { vec![parse_variant(&a.variant)?] };
-    let (results, wall, demo_seconds) = identify_paths(&a.paths, &config, &variants)?;
+    let (results, wall, demo_seconds) = identify_paths(&a.paths, &config, &variants, a.compare_variants)?;
+    let unreconciled: Vec<&slhap_learning::identify::Unreconciled> = results.iter().flat_map(|r| &r.unreconciled).collect();
     let methods: Vec<String> = results
         .iter()
         .flat_map(|r| {
@@ -98,31 +160,17 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
         })
         .collect();
     if a.compare_variants {
-        let all: Vec<_> = (0..variants.len()).flat_map(|k| evaluations(&results, k)).collect();
-        let rows = variant_table(&all);
+        let rows = variant_table(&crate::identification::all_evaluations(&results));
         if a.json {
             println!(
                 "{}",
-                serde_json::to_string_pretty(
-                    &serde_json::json!({"variants": rows, "wall_seconds": wall, "demonstration_seconds": demo_seconds})
-                )?
+                serde_json::to_string_pretty(&serde_json::json!({"variants": rows, "unreconciled": unreconciled,
+                    "wall_seconds": wall, "demonstration_seconds": demo_seconds}))?
             );
             return Ok(());
         }
-        println!("Table II: primitive identification by variant, {} users", results.len());
-        println!("{:<15} {:<10} {:>13} {:>8} {:>16}", "variant", "steps", "viable", "", "error mean (sd)");
-        for r in &rows {
-            println!(
-                "{:<15} {:<10} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})",
-                r.variant.name(),
-                r.steps,
-                r.all.viable,
-                r.all.total,
-                100.0 * r.all.viable_fraction(),
-                r.all.error_mean,
-                r.all.error_sd
-            );
-        }
+        println!("Table II: primitive identification by variant, {} users, with the two baselines", results.len());
+        print!("{}", variant_rows_text(&rows)?);
     } else {
         let t = table(&evaluations(&results, 0));
         if a.json {
@@ -131,19 +179,24 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
                 .map(|r| {
                     let (id, ev) = &r.results[0];
                     serde_json::json!({"user": r.user, "identification": id.primitives.iter().map(|p| serde_json::json!({
-                        "primitive": p.primitive, "selected": p.selected})).collect::<Vec<_>>(), "selection": id.selection, "evaluation": ev})
+                        "primitive": p.primitive, "selected": p.selected, "valid_motifs": p.valid_motifs, "candidates": p.candidates})).collect::<Vec<_>>(), "selection": id.selection, "evaluation": ev})
                 })
                 .collect();
             println!(
                 "{}",
-                serde_json::to_string_pretty(
-                    &serde_json::json!({"variant": variants[0].name(), "table": t, "users": sel, "wall_seconds": wall})
-                )?
+                serde_json::to_string_pretty(&serde_json::json!({"variant": variants[0].name(), "table": t, "users": sel,
+                    "unreconciled": unreconciled, "wall_seconds": wall}))?
             );
             return Ok(());
         }
         println!("Table I: {} on {} users", variants[0].name(), results.len());
         print!("{}", table_text(&t)?);
+    }
+    if !unreconciled.is_empty() {
+        println!("{} narrations the plans do not confirm were left out:", unreconciled.len());
+        for u in &unreconciled {
+            println!("  {}", u.message);
+        }
     }
     print_queries(&results);
     let mut counts: Vec<(String, usize)> = Vec::new();

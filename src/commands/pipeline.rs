@@ -233,10 +233,16 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
     let variant = slhap_learning::identify::Variant::AbcdeDensity;
     let variants = if figures { slhap_learning::identify::Variant::ALL.to_vec() } else { vec![variant] };
     let k = variants.iter().position(|v| *v == variant).unwrap_or(0);
-    let (results, id_wall, demo_seconds) =
-        crate::identification::identify_paths(std::slice::from_ref(&dir), &slhap_learning::identify::IdentifyConfig::default(), &variants)?;
+    let (results, id_wall, demo_seconds) = crate::identification::identify_paths(
+        std::slice::from_ref(&dir),
+        &slhap_learning::identify::IdentifyConfig::default(),
+        &variants,
+        true,
+    )?;
     let table = slhap_learning::identify::table(&crate::identification::evaluations(&results, k));
     let mut text = crate::commands::identify::table_text(&table)?;
+    let all_rows = slhap_learning::identify::variant_table(&crate::identification::all_evaluations(&results));
+    text.push_str(&crate::commands::identify::baseline_text(&all_rows)?);
     writeln!(
         text,
         "  {:.1} min of demonstration identified in {:.2} s ({:.0}× faster than real time{})",
@@ -246,8 +252,7 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
         if figures { ", all four variants" } else { "" }
     )?;
     if figures {
-        let evals: Vec<_> = (0..variants.len()).flat_map(|k| crate::identification::evaluations(&results, k)).collect();
-        let rows = slhap_learning::identify::variant_table(&evals);
+        let rows = all_rows;
         let svg = figs.add("variants.svg", "viable identifications per primitive for the four variants (Table II)".into())?;
         crate::plots::identification::radar(&rows, &svg)?;
         if let Some(r) = results.first() {

@@ -114,7 +114,8 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
                 }
             }
             users.truncate(1);
-            let results = crate::identification::identify_users(&users, &slhap_learning::identify::IdentifyConfig::default(), &[variant])?;
+            let results =
+                crate::identification::identify_users(&users, &slhap_learning::identify::IdentifyConfig::default(), &[variant], false)?;
             let r = &results[0];
             let (id, _) = &r.results[0];
             let pr = id.primitive(p.name()).ok_or_else(|| crate::UsageError(format!("{} never narrates {}", r.user, p.name())))?;
@@ -135,9 +136,8 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
             };
             let variants = slhap_learning::identify::Variant::ALL;
             let (results, _, _) =
-                crate::identification::identify_paths(&paths, &slhap_learning::identify::IdentifyConfig::default(), &variants)?;
-            let evals: Vec<_> = (0..variants.len()).flat_map(|k| crate::identification::evaluations(&results, k)).collect();
-            let rows = slhap_learning::identify::variant_table(&evals);
+                crate::identification::identify_paths(&paths, &slhap_learning::identify::IdentifyConfig::default(), &variants, true)?;
+            let rows = slhap_learning::identify::variant_table(&crate::identification::all_evaluations(&results));
             crate::plots::identification::radar(&rows, &out)?;
             println!("wrote {}", out.display());
             Ok(())

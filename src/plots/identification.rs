@@ -6,7 +6,14 @@ use plotters::prelude::*;
 use slhap_learning::identify::VariantRow;
 use std::path::Path;
 
-const COLORS: [RGBColor; 4] = [RGBColor(127, 127, 127), RGBColor(31, 119, 180), RGBColor(255, 127, 14), RGBColor(214, 39, 40)];
+const COLORS: [RGBColor; 6] = [
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(127, 127, 127),
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(214, 39, 40),
+];
 
 /// A radar chart: one axis per primitive, viability (0–1) per variant.
 pub fn radar(rows: &[VariantRow], out: &Path) -> anyhow::Result<()> {
@@ -41,7 +48,7 @@ pub fn radar(rows: &[VariantRow], out: &Path) -> anyhow::Result<()> {
         chart.draw_series(std::iter::once(Polygon::new(pts.clone(), c.mix(0.08))))?;
         chart
             .draw_series(std::iter::once(PathElement::new(pts, c.stroke_width(2))))?
-            .label(format!("{} ({:.0}% viable)", r.variant.name(), 100.0 * r.all.viable_fraction()))
+            .label(format!("{} ({:.0}% viable)", r.method.name(), 100.0 * r.all.viable_fraction()))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
     chart

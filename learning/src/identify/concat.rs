@@ -32,6 +32,10 @@ pub struct Occurrence {
     pub times: Vec<f64>,
     /// Hand-to-reference distance in metres, one per time.
     pub values: Vec<f64>,
+    /// Its position in its demonstration's plan: step D keeps the chosen occurrences of
+    /// different primitives in this order (`None`: no order known, only overlaps are excluded).
+    #[serde(default)]
+    pub step: Option<usize>,
 }
 
 /// All occurrences of one primitive.
@@ -56,6 +60,9 @@ pub struct Section {
     pub len: usize,
     /// Demonstration time of the first sample.
     pub t0: f64,
+    /// The occurrence's position in its demonstration's plan, if known.
+    #[serde(default)]
+    pub step: Option<usize>,
 }
 
 impl Section {
@@ -162,7 +169,7 @@ impl Concatenated {
                 section_of.extend(std::iter::repeat_n(u32::MAX, spacer_len));
             }
             let r = resample(&o.times, &o.values, dt);
-            sections.push(Section { occurrence: k, demo: o.demo, start: values.len(), len: r.len(), t0: o.times[0] });
+            sections.push(Section { occurrence: k, demo: o.demo, start: values.len(), len: r.len(), t0: o.times[0], step: o.step });
             section_of.extend(std::iter::repeat_n(k as u32, r.len()));
             values.extend(r);
         }
@@ -224,9 +231,9 @@ mod tests {
 
     #[test]
     fn concatenates_with_spacer_and_maps_back() {
-        let a = Occurrence { demo: 0, times: vec![1.0, 1.1, 1.2, 1.3], values: vec![1.0, 2.0, 3.0, 4.0] };
+        let a = Occurrence { demo: 0, times: vec![1.0, 1.1, 1.2, 1.3], values: vec![1.0, 2.0, 3.0, 4.0], step: None };
         // A dropped frame at 5.2: resampled by interpolation.
-        let b = Occurrence { demo: 2, times: vec![5.0, 5.1, 5.3], values: vec![0.5, 0.7, 1.1] };
+        let b = Occurrence { demo: 2, times: vec![5.0, 5.1, 5.3], values: vec![0.5, 0.7, 1.1], step: None };
         let c = Concatenated::build(&prim(vec![a, b]), 3, None).unwrap();
         assert!((c.sample_period - 0.1).abs() < 1e-12);
         assert_eq!(c.values.len(), 4 + 3 + 4);
@@ -243,10 +250,10 @@ mod tests {
 
     #[test]
     fn bad_input_names_the_field() {
-        let bad = Occurrence { demo: 0, times: vec![0.0, 0.1, 0.1], values: vec![1.0, 1.0, 1.0] };
+        let bad = Occurrence { demo: 0, times: vec![0.0, 0.1, 0.1], values: vec![1.0, 1.0, 1.0], step: None };
         let e = Concatenated::build(&prim(vec![bad]), 3, None).unwrap_err();
         assert!(e.to_string().contains("times[2]"), "{e}");
-        let bad = Occurrence { demo: 0, times: vec![0.0, 0.1], values: vec![1.0, f64::NAN] };
+        let bad = Occurrence { demo: 0, times: vec![0.0, 0.1], values: vec![1.0, f64::NAN], step: None };
         let e = Concatenated::build(&prim(vec![bad]), 3, None).unwrap_err();
         assert!(e.to_string().contains("values[1]") && e.to_string().contains("Screw"), "{e}");
         assert!(Concatenated::build(&prim(vec![]), 3, None).is_err());

@@ -265,7 +265,7 @@ pub fn generate(users: usize, seed: u64, noise: f64) -> Dataset {
                         vs.push(dist(hand[i], c.3.pos));
                     }
                 }
-                let occ = Occurrence { demo, times: ts, values: vs };
+                let occ = Occurrence { demo, times: ts, values: vs, step: None };
                 let band = 0.15;
                 let tr = OccurrenceTruth {
                     demo,
@@ -374,7 +374,7 @@ mod tests {
                     v + gauss.sample(&mut rng)
                 })
                 .collect();
-            occurrences.push(Occurrence { demo, times, values });
+            occurrences.push(Occurrence { demo, times, values, step: None });
             cores.push((t0 + pre, t0 + pre + 2.0));
         }
         let problems = vec![PrimitiveOccurrences { primitive: "Bump".into(), occurrences }];

@@ -8,13 +8,91 @@
 //! band divided by the enclosing section's length; the mean of the two. Error statistics are over
 //! viable items only (seed 001 sec. VI.2); the SD is the sample SD (n - 1), 0 below two items.
 //! Items: with step E one per primitive; without it one per primitive occurrence (an occurrence
-//! the motif misses is a non-viable item), as Table II counts them.
+//! the motif misses is a non-viable item), as Table II counts them. The two baselines are scored
+//! the same way, one item per occurrence: *narration-only* (each occurrence from its utterance's
+//! onset to the next utterance's onset) and *GrammarViz alone* (steps A–B over whole recordings,
+//! the densest motif; each occurrence is matched to the motif occurrence covering most of its
+//! essential span, and every motif occurrence of the sweep that is no viable instance of the
+//! primitive is a false positive, as seed 001 sec. III counts them).
 
 use serde::{Deserialize, Serialize};
 
 use super::error::IdentifyError;
 use super::pipeline::{Identification, Variant};
 use super::ranking::Heuristic;
+
+/// What produced a set of selected intervals: one of Table II's variants or a baseline.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(into = "String", try_from = "String")]
+pub enum Method {
+    /// Each occurrence from its utterance's onset to the next utterance's onset.
+    NarrationOnly,
+    /// Steps A–B over whole recordings without narration sections, the densest motif.
+    GrammarVizAlone,
+    /// A variant of the algorithm.
+    Variant(Variant),
+}
+
+impl Method {
+    /// Table II's rows, in order: the baselines, then the four variants.
+    pub const ALL: [Method; 6] = [
+        Method::NarrationOnly,
+        Method::GrammarVizAlone,
+        Method::Variant(Variant::AbcLength),
+        Method::Variant(Variant::AbcdLength),
+        Method::Variant(Variant::AbcdDensity),
+        Method::Variant(Variant::AbcdeDensity),
+    ];
+
+    /// The command-line name, e.g. `narration-only` or `abcde-density`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::NarrationOnly => "narration-only",
+            Method::GrammarVizAlone => "grammarviz-alone",
+            Method::Variant(v) => v.name(),
+        }
+    }
+
+    /// The steps as Table II writes them (`-` for narration alone).
+    pub fn steps(self) -> &'static str {
+        match self {
+            Method::NarrationOnly => "-",
+            Method::GrammarVizAlone => "B",
+            Method::Variant(v) => v.steps(),
+        }
+    }
+
+    /// The step C heuristic, if any.
+    pub fn heuristic(self) -> Option<Heuristic> {
+        match self {
+            Method::NarrationOnly => None,
+            Method::GrammarVizAlone => Some(Heuristic::Density),
+            Method::Variant(v) => Some(v.heuristic()),
+        }
+    }
+}
+
+impl From<Variant> for Method {
+    fn from(v: Variant) -> Self {
+        Method::Variant(v)
+    }
+}
+
+impl From<Method> for String {
+    fn from(m: Method) -> Self {
+        m.name().to_string()
+    }
+}
+
+impl TryFrom<String> for Method {
+    type Error = IdentifyError;
+    fn try_from(s: String) -> Result<Self, Self::Error> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| IdentifyError::config("method", format!("one of {}, got {s:?}", Method::ALL.map(|m| m.name()).join(", "))))
+    }
+}
 
 /// Ground truth of one primitive occurrence (times in its demonstration's seconds).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -141,20 +219,128 @@ impl ScoredItem {
 /// All scored items of one identification.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluation {
-    /// The variant evaluated.
-    pub variant: Variant,
+    /// What was evaluated.
+    pub method: Method,
     /// The items, primitive by primitive.
     pub items: Vec<ScoredItem>,
+    /// Motif occurrences reported and how many were false positives (GrammarViz alone only).
+    pub false_positives: Option<(usize, usize)>,
+}
+
+/// One selected interval to score: the primitive, the occurrence it stands for, and the interval
+/// (`None`: nothing was selected for it).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Pick {
+    /// The primitive.
+    pub primitive: String,
+    /// The occurrence (index into the primitive's ground truth).
+    pub occurrence: Option<usize>,
+    /// Start and end (s, its demonstration's clock).
+    pub interval: Option<(f64, f64)>,
+}
+
+/// One motif occurrence found without narration: a primitive, a demonstration, an interval, and
+/// the ground-truth occurrences of the primitive it could stand for (those on the signal it was
+/// found in).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Detection {
+    /// The primitive.
+    pub primitive: String,
+    /// Its demonstration.
+    pub demo: usize,
+    /// Start (s).
+    pub start: f64,
+    /// End (s).
+    pub end: f64,
+    /// Occurrences (indices into the primitive's ground truth) on the same signal.
+    pub eligible: Vec<usize>,
+}
+
+fn truth_for<'a>(truth: &'a [PrimitiveTruth], primitive: &str) -> Result<&'a PrimitiveTruth, IdentifyError> {
+    truth
+        .iter()
+        .find(|t| t.primitive == primitive)
+        .ok_or_else(|| IdentifyError::truth(format!("primitive {primitive:?}"), "ground truth for every identified primitive"))
+}
+
+/// Scores occurrence `occ` of `primitive` selected as `[start, end]`.
+fn score_occurrence(truth: &[PrimitiveTruth], primitive: &str, occ: usize, start: f64, end: f64) -> Result<IntervalScore, IdentifyError> {
+    let t = truth_for(truth, primitive)?;
+    let own = t.occurrences.get(occ).ok_or_else(|| {
+        IdentifyError::truth(format!("{primitive}.occurrences[{occ}]"), format!("one of its {} occurrences", t.occurrences.len()))
+    })?;
+    let others: Vec<(f64, f64)> = truth
+        .iter()
+        .flat_map(|q| q.occurrences.iter().enumerate().map(move |(j, o)| (q, j, o)))
+        .filter(|(q, j, o)| o.demo == own.demo && !(q.primitive == primitive && *j == occ))
+        .map(|(_, _, o)| o.span.essential)
+        .collect();
+    score_interval(start, end, &own.span, own.section, &others)
+}
+
+/// Scores picks, one item each.
+pub fn evaluate_picks(method: Method, picks: &[Pick], truth: &[PrimitiveTruth]) -> Result<Evaluation, IdentifyError> {
+    let items = picks
+        .iter()
+        .map(|p| {
+            let score = match (p.occurrence, p.interval) {
+                (Some(k), Some((a, b))) => Some(score_occurrence(truth, &p.primitive, k, a, b)?),
+                _ => None,
+            };
+            Ok(ScoredItem { primitive: p.primitive.clone(), occurrence: p.occurrence, score })
+        })
+        .collect::<Result<Vec<_>, IdentifyError>>()?;
+    Ok(Evaluation { method, items, false_positives: None })
+}
+
+/// Scores motif occurrences found without narration (GrammarViz alone): `chosen` holds the
+/// selected motif's occurrences, `all` every motif occurrence of the sweep. Each ground-truth
+/// occurrence of `primitives` is one item, matched to the chosen occurrence on its signal that
+/// covers most of its essential span; the false positives are the occurrences in `all` that are
+/// no viable instance of any occurrence they could stand for.
+pub fn evaluate_detections(
+    primitives: &[String],
+    chosen: &[Detection],
+    all: &[Detection],
+    truth: &[PrimitiveTruth],
+) -> Result<Evaluation, IdentifyError> {
+    let mut items = Vec::new();
+    for p in primitives {
+        let t = truth_for(truth, p)?;
+        for (k, o) in t.occurrences.iter().enumerate() {
+            let (e0, e1) = o.span.essential;
+            let best = chosen
+                .iter()
+                .filter(|d| d.primitive == *p && d.demo == o.demo && d.eligible.contains(&k))
+                .map(|d| (d, (d.end.min(e1) - d.start.max(e0)).max(0.0)))
+                .filter(|(_, overlap)| *overlap > 0.0)
+                .max_by(|a, b| a.1.total_cmp(&b.1));
+            let score = match best {
+                Some((d, _)) => Some(score_occurrence(truth, p, k, d.start, d.end)?),
+                None => None,
+            };
+            items.push(ScoredItem { primitive: p.clone(), occurrence: Some(k), score });
+        }
+    }
+    let mut false_positives = 0;
+    for d in all {
+        let mut hit = false;
+        for &k in &d.eligible {
+            if score_occurrence(truth, &d.primitive, k, d.start, d.end)?.viable {
+                hit = true;
+                break;
+            }
+        }
+        false_positives += usize::from(!hit);
+    }
+    Ok(Evaluation { method: Method::GrammarVizAlone, items, false_positives: Some((all.len(), false_positives)) })
 }
 
 /// Scores an identification against the ground truth of all its primitives.
 pub fn evaluate(id: &Identification, truth: &[PrimitiveTruth]) -> Result<Evaluation, IdentifyError> {
-    let mut items = Vec::new();
+    let mut picks = Vec::new();
     for p in &id.primitives {
-        let t = truth
-            .iter()
-            .find(|t| t.primitive == p.primitive)
-            .ok_or_else(|| IdentifyError::truth(format!("primitive {:?}", p.primitive), "ground truth for every identified primitive"))?;
+        let t = truth_for(truth, &p.primitive)?;
         if t.occurrences.len() != p.plot.sections.len() {
             return Err(IdentifyError::truth(
                 format!("{}.occurrences", p.primitive),
@@ -169,37 +355,20 @@ pub fn evaluate(id: &Identification, truth: &[PrimitiveTruth]) -> Result<Evaluat
                 ));
             }
         }
-        let score = |occ: usize, start: f64, end: f64| -> Result<IntervalScore, IdentifyError> {
-            let own = &t.occurrences[occ];
-            let others: Vec<(f64, f64)> = truth
-                .iter()
-                .flat_map(|q| q.occurrences.iter().enumerate().map(move |(j, o)| (q, j, o)))
-                .filter(|(q, j, o)| o.demo == own.demo && !(q.primitive == p.primitive && *j == occ))
-                .map(|(_, _, o)| o.span.essential)
-                .collect();
-            score_interval(start, end, &own.span, own.section, &others)
-        };
         if id.variant.trajectory_selection() {
-            let item = match p.selected.first() {
-                Some(s) => ScoredItem {
-                    primitive: p.primitive.clone(),
-                    occurrence: Some(s.occurrence),
-                    score: Some(score(s.occurrence, s.start, s.end)?),
-                },
-                None => ScoredItem { primitive: p.primitive.clone(), occurrence: None, score: None },
-            };
-            items.push(item);
+            picks.push(Pick {
+                primitive: p.primitive.clone(),
+                occurrence: p.selected.first().map(|s| s.occurrence),
+                interval: p.selected.first().map(|s| (s.start, s.end)),
+            });
         } else {
             for k in 0..t.occurrences.len() {
-                let item = match p.selected.iter().find(|s| s.occurrence == k) {
-                    Some(s) => ScoredItem { primitive: p.primitive.clone(), occurrence: Some(k), score: Some(score(k, s.start, s.end)?) },
-                    None => ScoredItem { primitive: p.primitive.clone(), occurrence: Some(k), score: None },
-                };
-                items.push(item);
+                let s = p.selected.iter().find(|s| s.occurrence == k);
+                picks.push(Pick { primitive: p.primitive.clone(), occurrence: Some(k), interval: s.map(|s| (s.start, s.end)) });
             }
         }
     }
-    Ok(Evaluation { variant: id.variant, items })
+    evaluate_picks(id.variant.into(), &picks, truth)
 }
 
 /// One row of Table I.
@@ -264,29 +433,42 @@ pub fn table(evals: &[Evaluation]) -> Table {
 /// One row of Table II.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct VariantRow {
-    /// The variant.
-    pub variant: Variant,
+    /// The variant or baseline.
+    pub method: Method,
     /// Its steps, e.g. "A,B,C,D".
     pub steps: String,
-    /// Its heuristic.
-    pub heuristic: Heuristic,
+    /// Its heuristic, if any.
+    pub heuristic: Option<Heuristic>,
     /// Overall viable / total and error statistics.
     pub all: TableRow,
     /// Per primitive rows (for the radar chart of seed 000 Fig. 6).
     pub rows: Vec<TableRow>,
+    /// Share of reported motif occurrences that are no viable instance (GrammarViz alone).
+    pub false_positive_rate: Option<f64>,
 }
 
-/// Table II: evaluations grouped by variant, in Table II order (variants absent are skipped).
+/// Table II: evaluations grouped by method, in Table II order (methods absent are skipped).
 pub fn variant_table(evals: &[Evaluation]) -> Vec<VariantRow> {
-    Variant::ALL
+    Method::ALL
         .iter()
-        .filter_map(|v| {
-            let group: Vec<Evaluation> = evals.iter().filter(|e| e.variant == *v).cloned().collect();
+        .filter_map(|m| {
+            let group: Vec<Evaluation> = evals.iter().filter(|e| e.method == *m).cloned().collect();
             if group.is_empty() {
                 return None;
             }
             let t = table(&group);
-            Some(VariantRow { variant: *v, steps: v.steps().to_string(), heuristic: v.heuristic(), all: t.all, rows: t.rows })
+            let counts: Vec<(usize, usize)> = group.iter().filter_map(|e| e.false_positives).collect();
+            let reported: usize = counts.iter().map(|c| c.0).sum();
+            let false_positive_rate = (!counts.is_empty())
+                .then(|| if reported == 0 { 0.0 } else { counts.iter().map(|c| c.1).sum::<usize>() as f64 / reported as f64 });
+            Some(VariantRow {
+                method: *m,
+                steps: m.steps().to_string(),
+                heuristic: m.heuristic(),
+                all: t.all,
+                rows: t.rows,
+                false_positive_rate,
+            })
         })
         .collect()
 }
@@ -337,10 +519,15 @@ mod tests {
                 error,
             }),
         };
-        let e1 = Evaluation { variant: Variant::AbcdeDensity, items: vec![item("Screw", true, 0.1), item("Hang", false, 0.9)] };
+        let e1 = Evaluation {
+            method: Variant::AbcdeDensity.into(),
+            items: vec![item("Screw", true, 0.1), item("Hang", false, 0.9)],
+            false_positives: None,
+        };
         let e2 = Evaluation {
-            variant: Variant::AbcdeDensity,
+            method: Variant::AbcdeDensity.into(),
             items: vec![item("Screw", true, 0.3), ScoredItem { primitive: "Hang".into(), occurrence: None, score: None }],
+            false_positives: None,
         };
         let t = table(&[e1.clone(), e2]);
         assert_eq!(t.rows[0].primitive, "Screw");

@@ -8,11 +8,13 @@
 //! chosen so that no two overlap on a demonstration's time line (`selection`: step D); and one
 //! occurrence is picked by DTW (`dtw`, `trajectory`: step E). `pipeline` runs the four variants
 //! of seed 001 Table II, `evaluate` scores them against ground truth, `contexts` proposes
-//! supplemental demonstrations (sec. V).
+//! supplemental demonstrations (sec. V), `baseline` the narration-only and GrammarViz-alone rows
+//! Table II is read against.
 //!
 //! Entry points: [`identify`], [`identify_variants`], [`identify_batch`] (the benchmark),
 //! [`evaluate()`](evaluate::evaluate), [`table`], [`variant_table`], [`propose_queries`].
 
+pub mod baseline;
 pub mod breakpoints;
 pub mod concat;
 pub mod contexts;
@@ -35,11 +37,15 @@ pub mod znorm;
 #[cfg(test)]
 mod end_to_end;
 
+pub use baseline::{UnnarratedMotifs, grammarviz_alone, narration_only};
 pub use concat::{Occurrence, PrimitiveOccurrences};
 pub use contexts::{QueryProposal, analyze_contexts, propose_queries, propose_queries_with};
 pub use error::IdentifyError;
-pub use evaluate::{Evaluation, OccurrenceTruth, PrimitiveTruth, Table, TruthSpan, VariantRow, table, variant_table};
-pub use narrated::{NarratedInput, NarratedOccurrence, narrated_input, truth_of};
+pub use evaluate::{
+    Detection, Evaluation, Method, OccurrenceTruth, Pick, PrimitiveTruth, Table, TruthSpan, VariantRow, evaluate_detections,
+    evaluate_picks, table, variant_table,
+};
+pub use narrated::{Disagreement, NarratedInput, NarratedOccurrence, Unreconciled, align_with_plan, narrated_input, truth_of};
 pub use numerosity::NumerosityReduction;
 pub use pipeline::{
     Identification, IdentifyConfig, PrimitiveResult, SelectedTrajectory, Variant, identify, identify_batch, identify_variants,

@@ -299,7 +299,7 @@ fn selection_candidate(concat: &Concatenated, c: &Candidate) -> SelectionCandida
         .spans
         .iter()
         .filter_map(|s| concat.locate(*s))
-        .map(|(sec, start, end)| TimeInterval { demo: concat.sections[sec].demo, start, end })
+        .map(|(sec, start, end)| TimeInterval { demo: concat.sections[sec].demo, start, end, step: concat.sections[sec].step })
         .collect();
     SelectionCandidate { utility: c.net_utility, intervals }
 }
@@ -456,7 +456,7 @@ mod tests {
 
     #[test]
     fn bad_input_is_an_error_naming_it() {
-        let occ = Occurrence { demo: 0, times: vec![0.0, 0.01, 0.02], values: vec![0.1, 0.2, 0.3] };
+        let occ = Occurrence { demo: 0, times: vec![0.0, 0.01, 0.02], values: vec![0.1, 0.2, 0.3], step: None };
         let p = |name: &str, o: Occurrence| PrimitiveOccurrences { primitive: name.into(), occurrences: vec![o] };
         let config = IdentifyConfig::default();
         let dup = [p("Screw", occ.clone()), p("Screw", occ.clone())];
@@ -469,7 +469,7 @@ mod tests {
 
     #[test]
     fn too_short_data_gives_no_motif_not_a_panic() {
-        let occ = |demo| Occurrence { demo, times: vec![0.0, 0.01, 0.02], values: vec![0.1, 0.2, 0.3] };
+        let occ = |demo| Occurrence { demo, times: vec![0.0, 0.01, 0.02], values: vec![0.1, 0.2, 0.3], step: None };
         let p = PrimitiveOccurrences { primitive: "Screw".into(), occurrences: vec![occ(0), occ(1)] };
         let id = identify(&[p], &IdentifyConfig::default(), Variant::AbcdeDensity).unwrap();
         assert!(id.primitives[0].motif.is_none() && id.primitives[0].selected.is_empty());

@@ -160,7 +160,12 @@ mod tests {
     use crate::identify::znorm::StdConvention;
 
     fn concat3() -> Concatenated {
-        let occ = |demo| Occurrence { demo, times: (0..10).map(|i| i as f64 * 0.1).collect(), values: (0..10).map(|i| i as f64).collect() };
+        let occ = |demo| Occurrence {
+            demo,
+            times: (0..10).map(|i| i as f64 * 0.1).collect(),
+            values: (0..10).map(|i| i as f64).collect(),
+            step: None,
+        };
         let p = PrimitiveOccurrences { primitive: "Hang".into(), occurrences: vec![occ(0), occ(1), occ(2)] };
         Concatenated::build(&p, 2, None).unwrap()
     }

@@ -1,6 +1,11 @@
 //! Step D, global motif selection: one candidate per primitive so that no two selected
 //! occurrences of different primitives overlap on a demonstration's time line, maximising the
-//! summed net utility.
+//! summed net utility. Where the occurrences' plan steps are known (from the narration's order),
+//! the chosen occurrences must also keep that order: an occurrence of a later step may not
+//! start before one of an earlier step ends, even where the two do not overlap (the seed's
+//! assumption that the user "executes only one action at a time", read with the narration's
+//! order; the wide enclosing sections of concurrent narration otherwise let a motif be found on
+//! the wrong side of its neighbour).
 //!
 //! The objective is lexicographic: first the number of primitives that get a motif (a primitive
 //! is left without one only if every choice for it conflicts), then the summed utility; among
@@ -10,8 +15,12 @@
 //! runs when the product space is small; otherwise a depth-first branch and bound that branches
 //! on the open primitive with the fewest compatible candidates and whose bound adds, for each
 //! open primitive, its best candidate still compatible with the partial choice. A node budget
-//! caps it; the outcome says whether the optimum was proven. Memory: one bit per pair of
-//! candidates (`IdentifyConfig::max_candidates` bounds it).
+//! caps it; the outcome says whether the optimum was proven. Before it searches, the branch and
+//! bound drops dominated candidates: one whose conflicts include all the conflicts of a candidate
+//! of the same primitive ranked before it (so never worse, never later in the tie-break) can be
+//! swapped for that one in any solution, so dropping it keeps the optimum and its tie-break exact
+//! while the search shrinks by orders of magnitude where candidates nest. Memory: one bit per
+//! pair of candidates (`IdentifyConfig::max_candidates` bounds it).
 
 use serde::{Deserialize, Serialize};
 
@@ -24,12 +33,28 @@ pub struct TimeInterval {
     pub start: f64,
     /// End (s).
     pub end: f64,
+    /// Its occurrence's position in the demonstration's plan, if known.
+    #[serde(default)]
+    pub step: Option<usize>,
 }
 
 impl TimeInterval {
     /// True when both lie in the same demonstration and overlap by more than a point.
     pub fn overlaps(&self, other: &TimeInterval) -> bool {
         self.demo == other.demo && self.start < other.end && other.start < self.end
+    }
+
+    /// True when the two cannot both be chosen: they overlap, or their plan steps are known and
+    /// the later step's interval starts before the earlier step's ends.
+    pub fn conflicts(&self, other: &TimeInterval) -> bool {
+        if self.demo != other.demo {
+            return false;
+        }
+        match (self.step, other.step) {
+            (Some(a), Some(b)) if a < b => self.end > other.start,
+            (Some(a), Some(b)) if b < a => other.end > self.start,
+            _ => self.overlaps(other),
+        }
     }
 }
 
@@ -89,7 +114,7 @@ pub struct SelectionOutcome {
 
 #[cfg(test)]
 fn conflict(a: &SelectionCandidate, b: &SelectionCandidate) -> bool {
-    a.intervals.iter().any(|x| b.intervals.iter().any(|y| x.overlaps(y)))
+    a.intervals.iter().any(|x| b.intervals.iter().any(|y| x.conflicts(y)))
 }
 
 /// Candidate order per primitive: utility descending, then index (the rank order).
@@ -141,41 +166,63 @@ impl Prepared {
         let total = offset[offset.len() - 1];
         let words = (total / 64).max(1);
         let mut utility = vec![0.0; total];
-        // (demo, start, end, primitive, global) of every interval.
-        let mut events: Vec<(usize, f64, f64, usize, usize)> = Vec::new();
+        // Every interval with its primitive and global index, grouped by demonstration.
+        let mut events: Vec<(TimeInterval, usize, usize)> = Vec::new();
         for (p, o) in order.iter().enumerate() {
             for (r, &i) in o.iter().enumerate() {
                 let g = offset[p] + r;
                 utility[g] = candidates[p][i].utility;
                 for iv in &candidates[p][i].intervals {
-                    events.push((iv.demo, iv.start, iv.end, p, g));
+                    events.push((*iv, p, g));
                 }
             }
         }
-        events.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        events.sort_by(|a, b| a.0.demo.cmp(&b.0.demo).then(a.0.start.total_cmp(&b.0.start)));
         let mut conflict = vec![0u64; total.max(1) * words];
-        let mut active: Vec<(f64, f64, usize, usize)> = Vec::new(); // (start, end, primitive, global)
-        let mut demo = usize::MAX;
-        for &(d, start, end, p, g) in &events {
-            if d != demo {
-                active.clear();
-                demo = d;
-            }
-            active.retain(|a| a.1 > start);
-            for &(a_start, _, q, h) in &active {
-                // Sorted by start, so a_start <= start < a_end: overlap unless this one is empty.
-                if q != p && a_start < end {
-                    conflict[g * words + h / 64] |= 1 << (h % 64);
-                    conflict[h * words + g / 64] |= 1 << (g % 64);
+        let mut set = |g: usize, h: usize| {
+            conflict[g * words + h / 64] |= 1 << (h % 64);
+            conflict[h * words + g / 64] |= 1 << (g % 64);
+        };
+        let mut lo = 0;
+        while lo < events.len() {
+            let demo = events[lo].0.demo;
+            let hi = lo + events[lo..].iter().take_while(|e| e.0.demo == demo).count();
+            // Every pair of one demonstration (the order rule reaches beyond overlaps).
+            for a in lo..hi {
+                for b in a + 1..hi {
+                    let ((x, p, g), (y, q, h)) = (&events[a], &events[b]);
+                    if p != q && x.conflicts(y) {
+                        set(*g, *h);
+                    }
                 }
             }
-            active.push((start, end, p, g));
+            lo = hi;
         }
         Prepared { order, offset, utility, words, conflict }
     }
 
     fn primitives(&self) -> usize {
         self.order.len()
+    }
+
+    /// Blocks, in `blocked`, every candidate dominated by one of its own primitive ranked before
+    /// it: whose conflict row is a superset of the earlier one's.
+    fn block_dominated(&self, blocked: &mut [u64]) {
+        let w = self.words;
+        for (p, o) in self.order.iter().enumerate() {
+            let lo = self.offset[p];
+            for r2 in 1..o.len() {
+                let g2 = lo + r2;
+                let row2 = &self.conflict[g2 * w..(g2 + 1) * w];
+                let dominated = (0..r2).any(|r1| {
+                    let g1 = lo + r1;
+                    !is_blocked(blocked, g1) && self.conflict[g1 * w..(g1 + 1) * w].iter().zip(row2).all(|(a, b)| a & !b == 0)
+                });
+                if dominated {
+                    blocked[g2 / 64] |= 1 << (g2 % 64);
+                }
+            }
+        }
     }
 
     /// The initial blocked row: only the padding slots.
@@ -316,7 +363,10 @@ fn run_search(candidates: &[Vec<SelectionCandidate>], bound: bool, budget: u64) 
         bound,
         exhausted: false,
     };
-    let blocked = prep.padding();
+    let mut blocked = prep.padding();
+    if bound {
+        prep.block_dominated(&mut blocked);
+    }
     s.dfs(&blocked, 0, 0.0);
     let choice = s.best_choice;
     // The total in primitive order, independent of the search order.
@@ -373,7 +423,12 @@ mod tests {
                         let intervals = (0..n)
                             .map(|_| {
                                 let start = rng.random_range(0.0..10.0);
-                                TimeInterval { demo: rng.random_range(0..2), start, end: start + rng.random_range(0.2..3.0) }
+                                TimeInterval {
+                                    demo: rng.random_range(0..2),
+                                    start,
+                                    end: start + rng.random_range(0.2..3.0),
+                                    step: rng.random_range(0usize..3).checked_sub(1),
+                                }
                             })
                             .collect();
                         let utility = if integer { rng.random_range(1..5) as f64 } else { rng.random_range(0.1..5.0) };
@@ -454,9 +509,14 @@ mod tests {
 
     #[test]
     fn overlap_is_per_demo_and_strict() {
-        let a = TimeInterval { demo: 0, start: 1.0, end: 2.0 };
-        assert!(a.overlaps(&TimeInterval { demo: 0, start: 1.5, end: 3.0 }));
-        assert!(!a.overlaps(&TimeInterval { demo: 1, start: 1.5, end: 3.0 }));
-        assert!(!a.overlaps(&TimeInterval { demo: 0, start: 2.0, end: 3.0 }));
+        let a = TimeInterval { demo: 0, start: 1.0, end: 2.0, step: None };
+        assert!(a.overlaps(&TimeInterval { demo: 0, start: 1.5, end: 3.0, step: None }));
+        assert!(!a.overlaps(&TimeInterval { demo: 1, start: 1.5, end: 3.0, step: None }));
+        assert!(!a.overlaps(&TimeInterval { demo: 0, start: 2.0, end: 3.0, step: None }));
+        // With plan steps, order counts: step 4 before step 2 conflicts though apart.
+        let early = TimeInterval { demo: 0, start: 5.0, end: 6.0, step: Some(2) };
+        let late = TimeInterval { demo: 0, start: 1.0, end: 2.0, step: Some(4) };
+        assert!(early.conflicts(&late) && late.conflicts(&early) && !early.overlaps(&late));
+        assert!(!TimeInterval { step: Some(4), start: 6.5, end: 7.0, ..late }.conflicts(&early));
     }
 }

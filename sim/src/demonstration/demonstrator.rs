@@ -11,20 +11,31 @@
 //! the hand down the axis, backs off, re-aligns and tries again, at most
 //! `max_corrections` times. After every primitive the world's predicate
 //! must hold, or the demonstration fails with an error naming the step.
+//!
+//! People vary more than a script (seed 001 Fig. 1): the hand comes in from
+//! the user's side of the object, a motion inside a core may stop part way
+//! and resume (a hesitation), the hand wanders a little in every pause, a
+//! transition may first head for a wrong object, stop and turn back (a false
+//! start), and a pick-up's grasp may be let go and taken again (a regrasp).
+//! Each is counted in the ground truth; none changes what the primitive
+//! achieves. The narration is placed after the motion by the narrator
+//! (`narrator`), the motion capture by the tracker model (`mocap`).
 
+use super::mocap::Mocap;
+use super::narrator::{Timing, narrate};
 use super::path::{HandPath, Route};
 use super::record::*;
 use super::user::{UserStyle, mix};
 use crate::robot::min_jerk;
 use crate::scene::{ObjectId, ObjectKind, Scene, ShapeSpec};
-use crate::task::{Plan, PlanError, Primitive, PrimitiveCall, SymbolicState, phrasings, render_narration};
+use crate::task::{Plan, PlanError, Primitive, PrimitiveCall, SymbolicState};
 use crate::world::{GraspCompliance, WorldConfig};
 use crate::{SimError, World};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, Normal};
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Settings of a demonstration run.
@@ -82,6 +93,21 @@ const SLOPPY_OFFSET: (f64, f64) = (0.0042, 0.0055);
 /// Yaw error of a sloppy wheel hanging (rad): the holes miss the posts.
 const SLOPPY_YAW: (f64, f64) = (0.045, 0.08);
 
+/// What made one primitive's performance unlike the script.
+#[derive(Debug, Clone, Copy, Default)]
+struct Variations {
+    hesitations: u32,
+    regrasps: u32,
+    false_starts: u32,
+}
+
+/// What the tracker did over a recording.
+#[derive(Debug, Clone, Copy, Default)]
+struct TrackerCounts {
+    occlusions: usize,
+    outliers: usize,
+}
+
 /// One recording in progress.
 struct Run<'a> {
     world: World,
@@ -89,7 +115,8 @@ struct Run<'a> {
     user: &'a UserStyle,
     config: &'a DemoConfig,
     motion: ChaCha8Rng,
-    noise: ChaCha8Rng,
+    mocap: Mocap,
+    tracker: TrackerCounts,
     tracked: Vec<Option<ObjectId>>,
     frames: Vec<MocapFrame>,
     next_sample: f64,
@@ -97,6 +124,7 @@ struct Run<'a> {
     stop: Option<&'a AtomicBool>,
     stopped: bool,
     state: SymbolicState,
+    varied: Variations,
 }
 
 /// What a primitive's core did.
@@ -112,8 +140,16 @@ impl<'a> Run<'a> {
 
     /// Duration scaled by the user's tempo and a per-motion variation.
     fn dur(&mut self, base: f64) -> f64 {
-        let v = (self.gauss(0.12)).exp();
+        let v = (self.gauss(self.user.motion_variability)).exp();
         (base * self.user.tempo * v).max(0.15)
+    }
+
+    fn uniform(&mut self, range: (f64, f64)) -> f64 {
+        range.0 + self.motion.random_range(0.0..1.0) * (range.1 - range.0)
+    }
+
+    fn chance(&mut self, p: f64) -> bool {
+        self.motion.random_range(0.0..1.0) < p
     }
 
     fn pause(&mut self) -> f64 {
@@ -138,29 +174,19 @@ impl<'a> Run<'a> {
     }
 
     fn record(&mut self) {
-        let n = &self.config.noise;
-        let drop = n.drop_probability > 0.0 && self.noise.random_range(0.0..1.0) < n.drop_probability;
-        // Draw the noise even for dropped frames, so the noise stream does not
-        // depend on which frames drop.
-        let mut poses = Vec::with_capacity(self.tracked.len());
-        for t in &self.tracked {
-            let truth = match t {
+        let truth: Vec<Isometry3<f64>> = self
+            .tracked
+            .iter()
+            .map(|t| match t {
                 None => self.world.hand_pose().unwrap_or_else(|_| Isometry3::identity()),
                 Some(id) => self.world.object_pose(*id),
-            };
-            let d = |rng: &mut ChaCha8Rng, sd: f64| {
-                if sd > 0.0 { Normal::new(0.0, sd).map(|x| x.sample(rng)).unwrap_or(0.0) } else { 0.0 }
-            };
-            let dp = Vector3::new(d(&mut self.noise, n.position_sd), d(&mut self.noise, n.position_sd), d(&mut self.noise, n.position_sd));
-            let dr = Vector3::new(d(&mut self.noise, n.rotation_sd), d(&mut self.noise, n.rotation_sd), d(&mut self.noise, n.rotation_sd));
-            let noisy = Isometry3::from_parts(
-                Translation3::from(truth.translation.vector + dp),
-                UnitQuaternion::from_scaled_axis(dr) * truth.rotation,
-            );
-            poses.push(Some(noisy));
-        }
-        if !drop {
-            self.frames.push(MocapFrame { time: self.sample_index as f64 / n.rate_hz, poses });
+            })
+            .collect();
+        let sample = self.mocap.observe(self.sample_index as f64 / self.config.noise.rate_hz, &truth);
+        self.tracker.occlusions += sample.occlusions_started;
+        self.tracker.outliers += sample.outliers;
+        if let Some(frame) = sample.frame {
+            self.frames.push(frame);
         }
     }
 
@@ -193,6 +219,37 @@ impl<'a> Run<'a> {
         let path = HandPath { from, to, route, t0: self.world.time(), duration };
         self.follow(&path, |_, _| false)?;
         Ok(())
+    }
+
+    /// A straight motion inside a core that, with the user's hesitation
+    /// rate, stops 30–70 % of the way for 0.2–0.7 s and then goes on.
+    fn move_hesitant(&mut self, to: Isometry3<f64>, duration: f64) -> Result<(), SimError> {
+        let hesitate = self.chance(self.user.hesitation_rate);
+        let f = self.uniform((0.3, 0.7));
+        let wait = self.uniform((0.2, 0.7));
+        if !hesitate {
+            return self.move_to(to, duration, Route::Straight);
+        }
+        let from = self.world.hand_pose()?;
+        let mid = from.lerp_slerp(&to, f);
+        self.move_to(mid, (duration * f * 1.1).max(0.15), Route::Straight)?;
+        self.hold(wait)?;
+        self.move_to(to, (duration * (1.0 - f) * 1.1).max(0.15), Route::Straight)?;
+        self.varied.hesitations += 1;
+        Ok(())
+    }
+
+    /// A pause between motions in which the hand wanders idly by up to the
+    /// user's fidget distance (a held part stays clear: it is in the air).
+    fn idle(&mut self, seconds: f64) -> Result<(), SimError> {
+        let from = self.world.hand_pose()?;
+        let dir = Vector3::new(self.gauss(1.0), self.gauss(1.0), 0.5 * self.gauss(1.0));
+        let reach = self.user.fidget * self.uniform((0.3, 1.0));
+        let to = Isometry3::from_parts(Translation3::from(from.translation.vector + dir.normalize() * reach), from.rotation);
+        if !dir.norm().is_finite() || dir.norm() < 1e-9 || seconds < 0.2 {
+            return self.hold(seconds);
+        }
+        self.move_to(to, seconds, Route::Straight)
     }
 
     /// The hand pose that puts the held object at `object_pose`.
@@ -274,7 +331,8 @@ pub fn demonstrate(
         user,
         config,
         motion: ChaCha8Rng::seed_from_u64(mix(seed, 0x4d4f_5449_4f4e)),
-        noise: ChaCha8Rng::seed_from_u64(mix(seed, 0x4e4f_4953_45)),
+        mocap: Mocap::new(config.noise, ChaCha8Rng::seed_from_u64(mix(seed, 0x4e4f_4953_45)), tracked.len()),
+        tracker: TrackerCounts::default(),
         tracked,
         frames: Vec::new(),
         next_sample: 0.0,
@@ -282,6 +340,7 @@ pub fn demonstrate(
         stop,
         stopped: false,
         state: states[0].clone(),
+        varied: Variations::default(),
     };
     run.record();
     run.sample_index = 1;
@@ -289,39 +348,32 @@ pub fn demonstrate(
     // Stand still a moment before starting.
     let t0 = run.dur(0.6);
     run.hold(t0)?;
-    let mut narration = Vec::new();
     let mut spans = Vec::new();
-    let mut prev_core_end = 0.0;
+    let mut timings = Vec::new();
     for (i, call) in plan.steps.iter().enumerate() {
         if run.stopped {
             break;
         }
         let step = i + 1;
+        run.varied = Variations::default();
+        let transition_start = run.world.time();
         let (core_start_pose, plan_transition) = approach_pose(&mut run, call)?;
+        false_start(&mut run, call)?;
         // The transition.
         let from = run.world.hand_pose()?;
         let dist = (core_start_pose.translation.vector - from.translation.vector).norm();
         let duration = run.dur(0.5 + 1.1 * dist);
-        let transition_start = run.world.time();
-        // Narration: around the start of the primitive, never before the
-        // previous primitive's core ended, always before this core starts.
-        let lag = user.narration_lag + run.gauss(config.noise.narration_jitter / 2.0);
-        let onset = (transition_start + lag).clamp(prev_core_end + 0.05, (transition_start + duration - 0.2).max(prev_core_end + 0.05));
-        let k = user.pick_phrasing(&mut run.motion, phrasings(call.primitive).len());
-        let text = render_narration(call, k).unwrap_or_else(|_| call.to_string());
-        let words = text.split_whitespace().count() as f64;
-        narration.push(Utterance { text, call: call.clone(), onset, duration: words / user.speech_rate + 0.15 });
         let route = if plan_transition { bowed_route(&mut run, &from, &core_start_pose, dist) } else { Route::Straight };
         run.move_to(core_start_pose, duration, route)?;
         let core_start = run.world.time();
         let p1 = run.pause();
-        run.hold(p1)?;
+        run.idle(p1)?;
         let core = perform_core(&mut run, step, call)?;
         let core_end = run.world.time();
         verify(&run, step, call, core.corrections)?;
         run.state.apply(scene, step, call).map_err(|error| PlanError::Precondition { plan: plan.name.clone(), error })?;
         let p2 = run.pause();
-        run.hold(p2)?;
+        run.idle(p2)?;
         spans.push(PrimitiveSpan {
             index: i,
             call: call.clone(),
@@ -331,20 +383,40 @@ pub fn demonstrate(
             end_band: [core_end - 0.15, core_end + p2 + 0.15],
             essential: core.essential,
             corrections: core.corrections,
+            transition_start,
+            false_starts: run.varied.false_starts,
+            regrasps: run.varied.regrasps,
+            hesitations: run.varied.hesitations,
+            narration: NarrationTruth::Spoken,
         });
-        prev_core_end = core_end;
+        timings.push(Timing { transition_start, core_start, core_end });
     }
-    // Step back from the scene at the end.
+    // The narration, now that the motion is known (its own random stream).
+    let calls: Vec<PrimitiveCall> = spans.iter().map(|s| s.call.clone()).collect();
+    let mut speech = ChaCha8Rng::seed_from_u64(mix(seed, 0x5350_4545_4348));
+    let (narration, said) = narrate(&calls, &timings, user, &config.noise, &scene.names_and_kinds(), &mut speech);
+    for (span, truth) in spans.iter_mut().zip(said) {
+        span.narration = truth;
+    }
+    // Step back from the scene at the end; the recording runs until the
+    // person has finished speaking.
     if !run.stopped {
         let last = run.world.hand_pose()?;
         let d = run.dur(0.8);
         run.move_to(up(&last, 0.1), d, Route::Straight)?;
         let h = run.dur(0.4);
-        run.hold(h)?;
+        let speech_end = narration.iter().map(|u| u.onset + u.duration).fold(0.0, f64::max);
+        run.idle(h.max(speech_end + 0.3 - run.world.time()))?;
     }
-    let corrections: u32 = spans.iter().map(|s| s.corrections).sum();
+    let sum = |f: fn(&PrimitiveSpan) -> u32| spans.iter().map(f).sum::<u32>().to_string();
     let mut extra = std::collections::BTreeMap::new();
-    extra.insert("corrections".into(), corrections.to_string());
+    extra.insert("corrections".into(), sum(|s| s.corrections));
+    extra.insert("false_starts".into(), sum(|s| s.false_starts));
+    extra.insert("regrasps".into(), sum(|s| s.regrasps));
+    extra.insert("hesitations".into(), sum(|s| s.hesitations));
+    extra.insert("misnarrations".into(), spans.iter().filter(|s| s.narration != NarrationTruth::Spoken).count().to_string());
+    extra.insert("occlusion_gaps".into(), run.tracker.occlusions.to_string());
+    extra.insert("outliers".into(), run.tracker.outliers.to_string());
     extra.insert("physics_steps".into(), run.world.steps().to_string());
     extra.insert("dt".into(), format!("{}", config.world.dt));
     let meta = DemoMeta {
@@ -414,7 +486,79 @@ fn approach_pose(run: &mut Run, call: &PrimitiveCall) -> Result<(Isometry3<f64>,
             run.hand_for(&obj)?
         }
     };
-    Ok((pose, true))
+    // The hand arrives from the user's side, varying per repetition.
+    let azimuth = run.user.approach_azimuth + run.gauss(0.7);
+    let side = run.user.approach_offset * run.uniform((0.3, 1.0));
+    let shifted = pose.translation.vector + Vector3::new(azimuth.cos(), azimuth.sin(), 0.0) * side;
+    Ok((Isometry3::from_parts(Translation3::from(shifted), pose.rotation), true))
+}
+
+/// With the user's false-start rate, the hand first heads for a wrong
+/// object (another nut, stud, hub or the wheel) over the scene, stops
+/// 35–65 % of the way there, and then turns for the right one.
+fn false_start(run: &mut Run, call: &PrimitiveCall) -> Result<(), SimError> {
+    let go = run.chance(run.user.false_start_rate);
+    let pick = run.motion.random_range(0.0..1.0);
+    let f = run.uniform((0.35, 0.65));
+    let wait = run.uniform((0.15, 0.45));
+    if !go {
+        return Ok(());
+    }
+    let held = run.world.held_by_hand();
+    let decoys: Vec<ObjectId> = run
+        .scene
+        .objects
+        .iter()
+        .enumerate()
+        .filter(|(_, o)| matches!(o.kind, ObjectKind::Nut | ObjectKind::Stud | ObjectKind::Hub | ObjectKind::Tire))
+        .map(|(i, _)| ObjectId(i))
+        .filter(|id| {
+            let name = &run.scene.get(*id).name;
+            *name != call.target && *name != call.reference && Some(*id) != held
+        })
+        .collect();
+    if decoys.is_empty() {
+        return Ok(());
+    }
+    let decoy = decoys[((pick * decoys.len() as f64) as usize).min(decoys.len() - 1)];
+    let from = run.world.hand_pose()?;
+    let goal = run.world.object_pose(decoy).translation.vector;
+    let toward = Vector3::new(goal.x, goal.y, from.translation.z.max(goal.z + 0.12));
+    let stop = from.translation.vector + (toward - from.translation.vector) * f;
+    let to = Isometry3::from_parts(Translation3::from(stop), from.rotation);
+    let dist = (stop - from.translation.vector).norm();
+    let d = run.dur(0.4 + 1.1 * dist);
+    let route = bowed_route(run, &from, &to, dist);
+    run.move_to(to, d, route)?;
+    run.hold(wait)?;
+    run.varied.false_starts += 1;
+    Ok(())
+}
+
+/// With the user's regrasp rate, the grasp just taken is let go, the hand
+/// lifts a little, turns 6–17° and grasps again (the part stays put).
+fn maybe_regrasp(run: &mut Run, target: ObjectId) -> Result<(), SimError> {
+    let go = run.chance(run.user.regrasp_rate);
+    let turn = run.uniform((0.1, 0.3)) * if run.chance(0.5) { 1.0 } else { -1.0 };
+    if !go {
+        return Ok(());
+    }
+    let p = run.dur(0.2);
+    run.hold(p)?;
+    run.world.release();
+    let hand = run.world.hand_pose()?;
+    let d = run.dur(0.3);
+    run.move_to(up(&hand, 0.012), d, Route::Straight)?;
+    let tp = run.world.object_pose(target);
+    let grip = run.grip_offset(target);
+    let turned = Isometry3::from_parts(tp.translation, UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_of(&tp.rotation) + turn)) * grip;
+    let d = run.dur(0.35);
+    run.move_to(turned, d, Route::Straight)?;
+    let p = run.dur(0.2);
+    run.hold(p)?;
+    run.world.grasp(target, run.config.grasp)?;
+    run.varied.regrasps += 1;
+    Ok(())
 }
 
 /// The tire's yaw in the hub frame that puts its holes on the studs,
@@ -500,11 +644,13 @@ fn perform_core(run: &mut Run, step: usize, call: &PrimitiveCall) -> Result<Core
             let tp = run.world.object_pose(target);
             let hand = Isometry3::from_parts(tp.translation, UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_of(&tp.rotation))) * grip;
             let d = run.dur(0.7);
-            run.move_to(hand, d, Route::Straight)?;
+            run.move_hesitant(hand, d)?;
             let p = run.dur(0.25);
             run.hold(p)?;
             run.world.grasp(target, run.config.grasp)?;
             let e0 = run.world.time();
+            maybe_regrasp(run, target)?;
+            let hand = run.world.hand_pose()?;
             let lift = if call.primitive == Primitive::PickUpTire { 0.10 } else { 0.08 } + run.motion.random_range(0.0..0.03);
             let d = run.dur(0.8);
             // Essential: from the grasp until the part is lifted 3 cm, the
@@ -542,7 +688,7 @@ fn perform_core(run: &mut Run, step: usize, call: &PrimitiveCall) -> Result<Core
             run.hold(p)?;
             let last = run.world.hand_pose()?;
             let d = run.dur(0.6);
-            run.move_to(up(&last, 0.06), d, Route::Straight)?;
+            run.move_hesitant(up(&last, 0.06), d)?;
             settle(run, target)?;
             Ok(CoreResult { essential: [e0, e1], corrections: 0 })
         }
@@ -616,7 +762,7 @@ fn insert(
     let pre = object_at(&run.world, z_entry, offset, yaw_err);
     let hand = run.hand_for(&pre)?;
     let d = run.dur(0.6);
-    run.move_to(hand, d, Route::Straight)?;
+    run.move_hesitant(hand, d)?;
     let mut essential_start = None;
     loop {
         let from = run.world.hand_pose()?;
@@ -691,7 +837,7 @@ fn screw(run: &mut Run, step: usize, call: &PrimitiveCall, nut: ObjectId, stud: 
     let e1 = run.world.time();
     let last = run.world.hand_pose()?;
     let d = run.dur(0.6);
-    run.move_to(up(&last, 0.06 + n.height), d, Route::Straight)?;
+    run.move_hesitant(up(&last, 0.06 + n.height), d)?;
     settle(run, nut)?;
     Ok(CoreResult { essential: [e0, e1], corrections })
 }
@@ -701,7 +847,7 @@ fn unscrew(run: &mut Run, nut: ObjectId, stud: ObjectId) -> Result<CoreResult, D
     let np = run.world.object_pose(nut);
     let hand = Isometry3::from_parts(np.translation, UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_of(&np.rotation))) * grip;
     let d = run.dur(0.7);
-    run.move_to(hand, d, Route::Straight)?;
+    run.move_hesitant(hand, d)?;
     let p = run.dur(0.2);
     run.hold(p)?;
     run.world.grasp(nut, run.config.grasp)?;
@@ -745,7 +891,7 @@ fn hang(run: &mut Run, step: usize, call: &PrimitiveCall, tire: ObjectId, hub: O
     let e1 = run.world.time();
     let last = run.world.hand_pose()?;
     let d = run.dur(0.6);
-    run.move_to(up(&last, 0.07), d, Route::Straight)?;
+    run.move_hesitant(up(&last, 0.07), d)?;
     settle(run, tire)?;
     Ok(CoreResult { essential: [e0, e1], corrections })
 }
@@ -755,7 +901,7 @@ fn unhang(run: &mut Run, tire: ObjectId, hub: ObjectId) -> Result<CoreResult, De
     let tp = run.world.object_pose(tire);
     let hand = Isometry3::from_parts(tp.translation, UnitQuaternion::from_euler_angles(0.0, 0.0, yaw_of(&tp.rotation))) * grip;
     let d = run.dur(0.7);
-    run.move_to(hand, d, Route::Straight)?;
+    run.move_hesitant(hand, d)?;
     let p = run.dur(0.25);
     run.hold(p)?;
     run.world.grasp(tire, run.config.grasp)?;
@@ -831,7 +977,6 @@ fn verify(run: &Run, step: usize, call: &PrimitiveCall, corrections: u32) -> Res
             }
         }
     }
-    let _ = PI;
     Ok(())
 }
 

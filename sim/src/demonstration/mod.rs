@@ -3,7 +3,9 @@
 
 mod check;
 mod demonstrator;
+mod mocap;
 mod moves;
+mod narrator;
 mod path;
 mod record;
 mod user;
@@ -15,8 +17,8 @@ pub use moves::{
     ARM_GOAL, BASE_FROM_OBJECT, BASE_GOAL, MoveExperiment, OBJECT_1, OBJECT_2, TIP_ABOVE_OBJECT, demonstrate_moves, feature_snapshot,
 };
 pub use record::{
-    DemoMeta, Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, NoiseParams, PrimitiveSpan, RecordKind, SnapshotPhase,
-    Utterance, VisualKind, VisualShape,
+    DemoMeta, Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, NarrationTruth, NoiseParams, OCCLUSION_SECONDS, OUTLIER_JUMP,
+    PrimitiveSpan, RecordKind, SnapshotPhase, Utterance, VisualKind, VisualShape,
 };
 pub use user::UserStyle;
 pub use visuals::scene_visuals;

@@ -20,26 +20,94 @@ pub enum RecordKind {
     Episode,
 }
 
-/// Motion-capture noise and sampling settings.
+/// Motion-capture noise and sampling settings, and the narration's timing
+/// spread and mistakes (what a microphone and a tracker add to the truth).
+/// Fields added after the first release default when a recording lacks them.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NoiseParams {
-    /// Standard deviation of the position noise on every recorded pose (m).
+    /// Standard deviation of the white position noise on every recorded pose (m).
     pub position_sd: f64,
     /// Standard deviation of the rotation noise (rad, per axis).
     pub rotation_sd: f64,
-    /// Probability that a frame is dropped.
+    /// Probability that a frame is dropped (every marker at once).
     pub drop_probability: f64,
     /// Sampling rate of the motion capture (Hz).
     pub rate_hz: f64,
-    /// Scale of the narration's lead or lag around a primitive's start (s).
+    /// Per-utterance onset jitter on top of the user's habit (s; the
+    /// standard deviation is half of it).
     pub narration_jitter: f64,
+    /// Stationary standard deviation of each marker's slowly drifting bias
+    /// (m per axis; an AR(1) process).
+    #[serde(default)]
+    pub drift_sd: f64,
+    /// Correlation time of the drift (s).
+    #[serde(default = "default_drift_time")]
+    pub drift_time: f64,
+    /// Occlusion gaps per marker per minute: the marker is missing (`None`)
+    /// for 0.1–1 s while the others are tracked.
+    #[serde(default)]
+    pub occlusions_per_minute: f64,
+    /// Probability per marker and frame of a single-frame outlier (a jump
+    /// of 2–8 cm).
+    #[serde(default)]
+    pub outlier_probability: f64,
+    /// Probability per utterance of a narration mistake: a wrong reference
+    /// object or a skipped utterance (half each).
+    #[serde(default)]
+    pub misnarration_rate: f64,
 }
 
+fn default_drift_time() -> f64 {
+    5.0
+}
+
+/// Shortest and longest occlusion gap (s).
+pub const OCCLUSION_SECONDS: (f64, f64) = (0.1, 1.0);
+/// Smallest and largest jump of a single-frame outlier (m).
+pub const OUTLIER_JUMP: (f64, f64) = (0.02, 0.08);
+
 impl Default for NoiseParams {
-    /// About 1 mm and 0.5° on every pose, 1 % dropped frames, 100 Hz
-    /// sampling, narration within about ±0.6 s of the primitive's start.
+    /// About 1 mm and 0.5° of white noise on every pose, a drifting bias of
+    /// 0.3 mm (5 s correlation), 2 occlusion gaps per marker per minute,
+    /// one outlier per marker every 20 s, 1 % dropped frames, 100 Hz
+    /// sampling, 0.6 s of per-utterance onset jitter, no narration mistakes.
     fn default() -> Self {
-        NoiseParams { position_sd: 0.001, rotation_sd: 0.5f64.to_radians(), drop_probability: 0.01, rate_hz: 100.0, narration_jitter: 0.6 }
+        NoiseParams {
+            position_sd: 0.001,
+            rotation_sd: 0.5f64.to_radians(),
+            drop_probability: 0.01,
+            rate_hz: 100.0,
+            narration_jitter: 0.6,
+            drift_sd: 0.0003,
+            drift_time: default_drift_time(),
+            occlusions_per_minute: 2.0,
+            outlier_probability: 0.0005,
+            misnarration_rate: 0.0,
+        }
+    }
+}
+
+impl NoiseParams {
+    /// No noise at all, sampled at `rate_hz` (robot episodes, imports).
+    pub fn none(rate_hz: f64) -> Self {
+        NoiseParams {
+            position_sd: 0.0,
+            rotation_sd: 0.0,
+            drop_probability: 0.0,
+            rate_hz,
+            narration_jitter: 0.0,
+            drift_sd: 0.0,
+            drift_time: default_drift_time(),
+            occlusions_per_minute: 0.0,
+            outlier_probability: 0.0,
+            misnarration_rate: 0.0,
+        }
+    }
+
+    /// The defaults without tracker failures (drift, occlusions, outliers,
+    /// dropped frames): white noise only.
+    pub fn white_only() -> Self {
+        NoiseParams { drop_probability: 0.0, drift_sd: 0.0, occlusions_per_minute: 0.0, outlier_probability: 0.0, ..NoiseParams::default() }
     }
 }
 
@@ -111,6 +179,38 @@ pub struct PrimitiveSpan {
     pub essential: [f64; 2],
     /// Corrections the demonstrator needed (jams noticed and fixed).
     pub corrections: u32,
+    /// When the hand set off for this primitive (s): the transition's start.
+    #[serde(default)]
+    pub transition_start: f64,
+    /// False starts in the transition: the hand headed for a wrong object,
+    /// stopped and turned back.
+    #[serde(default)]
+    pub false_starts: u32,
+    /// Regrasps in the core: a part grasped, let go and grasped again.
+    #[serde(default)]
+    pub regrasps: u32,
+    /// Hesitations inside the core: a motion stopped part way and resumed.
+    #[serde(default)]
+    pub hesitations: u32,
+    /// What the narration of this primitive said.
+    #[serde(default)]
+    pub narration: NarrationTruth,
+}
+
+/// Whether a primitive was narrated as performed (ground truth).
+#[derive(Debug, Clone, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "kind")]
+pub enum NarrationTruth {
+    /// Its utterance names the primitive and its objects.
+    #[default]
+    Spoken,
+    /// Its utterance names this reference object instead of the true one.
+    WrongReference {
+        /// The object named.
+        said: String,
+    },
+    /// The person said nothing for it.
+    Skipped,
 }
 
 /// Start or end of a move demonstration.

@@ -22,9 +22,12 @@ pub struct UserStyle {
     pub correction_rate: f64,
     /// Standard deviation of the alignment error of an ordinary insertion (m).
     pub precision: f64,
-    /// Mean delay of the utterance after the primitive's transition begins
-    /// (s; negative: the person speaks before moving).
-    pub narration_lag: f64,
+    /// Where in a primitive the person habitually names it, in narration
+    /// phase (0: the transition begins, 1: the core begins, 2: it ends,
+    /// negative: seconds before the transition; see the crate README).
+    pub narration_phase: f64,
+    /// Standard deviation of one utterance's phase around the habit.
+    pub narration_spread: f64,
     /// Speech rate (words per second).
     pub speech_rate: f64,
     /// Turns given to a nut when screwing or unscrewing.
@@ -33,6 +36,21 @@ pub struct UserStyle {
     pub hand_yaw: f64,
     /// How often each phrasing of the narration grammar is chosen.
     pub phrasing_weights: [f64; 3],
+    /// Standard deviation of the log of each motion's duration factor.
+    pub motion_variability: f64,
+    /// Probability that a motion inside a core stops part way, pauses and
+    /// resumes.
+    pub hesitation_rate: f64,
+    /// Probability that a transition first heads for a wrong object.
+    pub false_start_rate: f64,
+    /// Probability that a pick-up's grasp is let go and taken again.
+    pub regrasp_rate: f64,
+    /// Size of the hand's idle wandering in a pause (m).
+    pub fidget: f64,
+    /// Preferred side the hand comes in from (rad, about the vertical).
+    pub approach_azimuth: f64,
+    /// How far to the side of the final descent the hand arrives (m).
+    pub approach_offset: f64,
 }
 
 /// Mixes a seed and a user index into a stream seed (SplitMix64).
@@ -59,11 +77,19 @@ impl UserStyle {
             pause_mean: rng.random_range(0.15..0.6),
             correction_rate: rng.random_range(0.05..0.35),
             precision: rng.random_range(0.0002..0.0007),
-            narration_lag: rng.random_range(-0.3..0.8),
+            narration_phase: rng.random_range(-0.7..1.5),
+            narration_spread: rng.random_range(0.1..0.35),
             speech_rate: rng.random_range(2.2..3.2),
             twist_turns: rng.random_range(0.75..2.0),
             hand_yaw: rng.random_range(-0.5..0.5),
             phrasing_weights: [w[0] / total, w[1] / total, w[2] / total],
+            motion_variability: rng.random_range(0.08..0.22),
+            hesitation_rate: rng.random_range(0.05..0.3),
+            false_start_rate: rng.random_range(0.0..0.12),
+            regrasp_rate: rng.random_range(0.0..0.25),
+            fidget: rng.random_range(0.002..0.012),
+            approach_azimuth: rng.random_range(-std::f64::consts::PI..std::f64::consts::PI),
+            approach_offset: rng.random_range(0.0..0.025),
         }
     }
 
@@ -76,10 +102,18 @@ impl UserStyle {
         m.insert("pause_mean".into(), self.pause_mean);
         m.insert("correction_rate".into(), self.correction_rate);
         m.insert("precision".into(), self.precision);
-        m.insert("narration_lag".into(), self.narration_lag);
+        m.insert("narration_phase".into(), self.narration_phase);
+        m.insert("narration_spread".into(), self.narration_spread);
         m.insert("speech_rate".into(), self.speech_rate);
         m.insert("twist_turns".into(), self.twist_turns);
         m.insert("hand_yaw".into(), self.hand_yaw);
+        m.insert("motion_variability".into(), self.motion_variability);
+        m.insert("hesitation_rate".into(), self.hesitation_rate);
+        m.insert("false_start_rate".into(), self.false_start_rate);
+        m.insert("regrasp_rate".into(), self.regrasp_rate);
+        m.insert("fidget".into(), self.fidget);
+        m.insert("approach_azimuth".into(), self.approach_azimuth);
+        m.insert("approach_offset".into(), self.approach_offset);
         for (i, w) in self.phrasing_weights.iter().enumerate() {
             m.insert(format!("phrasing_weight_{i}"), *w);
         }
