@@ -102,17 +102,18 @@ pub struct UserResult {
     pub narrated: Vec<Vec<slhap_learning::identify::NarratedOccurrence>>,
     /// Narrations the plan does not confirm, left out.
     pub unreconciled: Vec<slhap_learning::identify::Unreconciled>,
-    /// The baselines' evaluations (narration-only, GrammarViz alone), when asked for.
+    /// The baselines' evaluations: narration-only, then GrammarViz alone when asked for.
     pub baselines: Vec<Evaluation>,
 }
 
 /// Runs `variants` of the identification for every user (in parallel) and
-/// scores them; with `baselines` also the narration-only and GrammarViz-alone rows.
+/// scores them beside the narration-only baseline; with `grammarviz` also the
+/// GrammarViz-alone row (steps A–B over whole recordings, which takes longer).
 pub fn identify_users(
     users: &[UserData],
     config: &IdentifyConfig,
     variants: &[Variant],
-    baselines: bool,
+    grammarviz: bool,
 ) -> anyhow::Result<Vec<UserResult>> {
     users
         .par_iter()
@@ -131,12 +132,10 @@ pub fn identify_users(
                     Ok((id, ev))
                 })
                 .collect::<anyhow::Result<Vec<_>>>()?;
-            let mut base = Vec::new();
-            if baselines {
-                let err = |e: identify::IdentifyError| anyhow::anyhow!("user {}: {e}", u.user);
-                base.push(
-                    identify::evaluate_picks(identify::Method::NarrationOnly, &identify::narration_only(&input), &truth).map_err(err)?,
-                );
+            let err = |e: identify::IdentifyError| anyhow::anyhow!("user {}: {e}", u.user);
+            let mut base =
+                vec![identify::evaluate_picks(identify::Method::NarrationOnly, &identify::narration_only(&input), &truth).map_err(err)?];
+            if grammarviz {
                 let found = identify::grammarviz_alone(&refs, &input, config).map_err(err)?;
                 let names: Vec<String> = found.iter().map(|f| f.primitive.clone()).collect();
                 let chosen: Vec<_> = found.iter().flat_map(|f| f.chosen.iter().cloned()).collect();
@@ -162,13 +161,13 @@ pub fn identify_paths(
     args: &[PathBuf],
     config: &IdentifyConfig,
     variants: &[Variant],
-    baselines: bool,
+    grammarviz: bool,
 ) -> anyhow::Result<(Vec<UserResult>, f64, f64)> {
     let files = mcap_files(args)?;
     let users = load_users(&files)?;
     let demo_seconds: f64 = users.iter().flat_map(|u| u.demos.iter()).map(|d| d.duration()).sum();
     let t = std::time::Instant::now();
-    let results = identify_users(&users, config, variants, baselines)?;
+    let results = identify_users(&users, config, variants, grammarviz)?;
     Ok((results, t.elapsed().as_secs_f64(), demo_seconds))
 }
 
@@ -182,32 +181,119 @@ pub fn all_evaluations(results: &[UserResult]) -> Vec<Evaluation> {
     results.iter().flat_map(|r| r.results.iter().map(|(_, e)| e.clone()).chain(r.baselines.iter().cloned())).collect()
 }
 
-/// Generates the default dataset at each position-noise level (mm; rotation
-/// noise half as many degrees, narration spread 0.6 s per mm) and scores
-/// ABCDE-density on it.
-pub fn noise_sweep(levels: &[f64], users: usize, seed: u64) -> anyhow::Result<Vec<crate::plots::identification::NoisePoint>> {
-    use slhap_sim::demonstration::{DemoConfig, NoiseParams};
-    let mut points = Vec::new();
-    for &mm in levels {
-        if !(mm.is_finite() && (0.0..=50.0).contains(&mm)) {
-            anyhow::bail!(crate::UsageError(format!("noise level {mm} mm: expected 0 to 50")));
+/// A kind of recording imperfection that `slhap plot noise` sweeps.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseKind {
+    /// White position noise (mm s.d.; rotation noise half as many degrees,
+    /// per-utterance narration jitter 0.6 s per mm).
+    Position,
+    /// Drifting marker bias (mm, stationary s.d.).
+    Drift,
+    /// Occlusion gaps per marker per minute.
+    Occlusion,
+    /// Single-frame outliers per marker and frame.
+    Outliers,
+    /// Narration mistakes per utterance.
+    Misnarration,
+}
+
+impl NoiseKind {
+    /// Every kind, in the order `--kind all` draws them.
+    pub const ALL: [NoiseKind; 5] =
+        [NoiseKind::Position, NoiseKind::Drift, NoiseKind::Occlusion, NoiseKind::Outliers, NoiseKind::Misnarration];
+
+    /// Parses a `--kind` name.
+    pub fn parse(s: &str) -> Option<NoiseKind> {
+        NoiseKind::ALL.into_iter().find(|k| k.name() == s)
+    }
+
+    /// Its command-line name.
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseKind::Position => "position",
+            NoiseKind::Drift => "drift",
+            NoiseKind::Occlusion => "occlusion",
+            NoiseKind::Outliers => "outliers",
+            NoiseKind::Misnarration => "misnarration",
         }
-        let noise = NoiseParams {
-            position_sd: mm / 1000.0,
-            rotation_sd: (mm * 0.5).to_radians(),
-            narration_jitter: 0.6 * mm,
-            ..NoiseParams::default()
+    }
+
+    /// What a level means, for axis labels.
+    pub fn unit(self) -> &'static str {
+        match self {
+            NoiseKind::Position => "position noise s.d. (mm)",
+            NoiseKind::Drift => "marker drift s.d. (mm)",
+            NoiseKind::Occlusion => "occlusion gaps per marker per minute",
+            NoiseKind::Outliers => "outliers per marker and frame",
+            NoiseKind::Misnarration => "narration mistakes per utterance",
+        }
+    }
+
+    /// The levels swept by default (the default noise is among them).
+    pub fn default_levels(self) -> &'static [f64] {
+        match self {
+            NoiseKind::Position => &[0.5, 1.0, 2.0, 4.0],
+            NoiseKind::Drift => &[0.0, 0.3, 1.0, 3.0],
+            NoiseKind::Occlusion => &[0.0, 2.0, 6.0, 12.0],
+            NoiseKind::Outliers => &[0.0, 0.0005, 0.002, 0.01],
+            NoiseKind::Misnarration => &[0.0, 0.05, 0.1, 0.2],
+        }
+    }
+
+    /// The default noise with this kind set to `level`, or an error naming the range.
+    pub fn params(self, level: f64) -> anyhow::Result<slhap_sim::demonstration::NoiseParams> {
+        use slhap_sim::demonstration::NoiseParams;
+        let hi = match self {
+            NoiseKind::Position | NoiseKind::Drift => 20.0,
+            NoiseKind::Occlusion => 60.0,
+            NoiseKind::Outliers => 0.1,
+            NoiseKind::Misnarration => 1.0,
         };
-        let dir = std::env::temp_dir().join(format!("slhap-noise-{}-{mm}", std::process::id()));
+        if !(level.is_finite() && (0.0..=hi).contains(&level)) {
+            anyhow::bail!(crate::UsageError(format!("{} level {level}: expected 0 to {hi} ({})", self.name(), self.unit())));
+        }
+        let d = NoiseParams::default();
+        Ok(match self {
+            NoiseKind::Position => {
+                NoiseParams { position_sd: level / 1000.0, rotation_sd: (level * 0.5).to_radians(), narration_jitter: 0.6 * level, ..d }
+            }
+            NoiseKind::Drift => NoiseParams { drift_sd: level / 1000.0, ..d },
+            NoiseKind::Occlusion => NoiseParams { occlusions_per_minute: level, ..d },
+            NoiseKind::Outliers => NoiseParams { outlier_probability: level, ..d },
+            NoiseKind::Misnarration => NoiseParams { misnarration_rate: level, ..d },
+        })
+    }
+}
+
+/// Generates the default dataset at each level of `kind` (the other noise at its default) and
+/// scores ABCDE-density and the narration-only baseline on it.
+pub fn noise_sweep(
+    kind: NoiseKind,
+    levels: &[f64],
+    users: usize,
+    seed: u64,
+) -> anyhow::Result<Vec<crate::plots::identification::NoisePoint>> {
+    use slhap_sim::demonstration::DemoConfig;
+    let mut points = Vec::new();
+    for &level in levels {
+        let noise = kind.params(level)?;
+        let dir = std::env::temp_dir().join(format!("slhap-noise-{}-{}-{level}", std::process::id(), kind.name()));
         crate::dataset::generate_default(users, seed, &DemoConfig { noise, ..DemoConfig::default() }, &dir, true)?;
-        let (results, _, _) = identify_paths(std::slice::from_ref(&dir), &IdentifyConfig::default(), &[Variant::AbcdeDensity], false)?;
+        let read = identify_paths(std::slice::from_ref(&dir), &IdentifyConfig::default(), &[Variant::AbcdeDensity], false);
+        // Best effort: a leftover temporary folder does no harm.
         let _ = std::fs::remove_dir_all(&dir);
+        let (results, _, _) = read?;
         let t = identify::table(&evaluations(&results, 0));
+        let baseline = identify::table(&results.iter().flat_map(|r| r.baselines.first().cloned()).collect::<Vec<_>>());
         points.push(crate::plots::identification::NoisePoint {
-            noise_mm: mm,
-            narration_jitter: noise.narration_jitter,
+            kind,
+            level,
             viable: t.all.viable_fraction(),
             error: t.all.error_mean,
+            narration_only_viable: baseline.all.viable_fraction(),
+            narration_only_error: baseline.all.error_mean,
+            unreconciled: results.iter().map(|r| r.unreconciled.len()).sum(),
         });
     }
     Ok(points)

@@ -53,6 +53,8 @@ enum Command {
     /// and score it against their ground truth (Table I; Table II with
     /// --compare-variants).
     Identify(commands::identify::IdentifyArgs),
+    /// Table II on fresh datasets of several seeds, per seed and pooled.
+    IdentifySeeds(commands::identify_seeds::IdentifySeedsArgs),
     /// Learn the TSR chain of a passage primitive from one demonstration.
     LearnTsr(commands::tsr::LearnTsrArgs),
     /// Table 1 of seed 000: planning the passage primitives with and without
@@ -122,6 +124,7 @@ fn main() -> ExitCode {
         Command::Inspect(a) => commands::inspect::run(a),
         Command::ImportSnapshots(a) => commands::import::run(a),
         Command::Identify(a) => commands::identify::run(a),
+        Command::IdentifySeeds(a) => commands::identify_seeds::run(a),
         Command::LearnTsr(a) => commands::tsr::run_learn(a),
         Command::PlanBench(a) => commands::tsr::run_bench(a),
         Command::Validate(a) => commands::validate::run(a),

@@ -8,6 +8,7 @@
 use anyhow::Context;
 use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use slhap_learning::plan::{BridgeParams, PlanStatus, PlannerParams, Se3Space, Variant as PlanVariant, plan_variant};
+use slhap_learning::track::clean_track;
 use slhap_learning::tsr::{Feasibility, LearnParams, LearnedTsr, learn_tsr};
 use slhap_sim::demonstration::Demonstration;
 use slhap_sim::query::{CollisionScene, Exclusions};
@@ -23,6 +24,10 @@ pub const TSR_PRIMITIVES: [Primitive; 4] = [Primitive::Unhang, Primitive::Hang, 
 /// divide 1 mm of noise by about 3.9 and keep a 20 mm/s insertion within
 /// 0.1 mm of its true path.
 pub const SMOOTHING: usize = 7;
+/// Free motion (m of travel) a learned skill keeps before and after its
+/// demonstrated passage; the rest of an identified trajectory's free ends is
+/// transition, planned on the fly (`LearnedTsr::trim_free_ends`).
+pub const FREE_MARGIN: f64 = 0.06;
 /// Demonstrated poses up to this deep in the scene (m) are pushed out to the
 /// nearest free pose (noise of a resting part); deeper ones make the
 /// trajectory unusable.
@@ -95,8 +100,10 @@ pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f
     );
     let mut obj = Vec::new();
     let mut reference = Vec::new();
+    // Lost markers and single-frame outliers are skipped, never filled in.
+    let (target_track, reference_track) = (clean_track(demo, ti), clean_track(demo, ri));
     for (k, f) in demo.frames.iter().enumerate().filter(|(_, f)| f.time >= t0 && f.time <= t1) {
-        if let (Some(o), Some(r)) = (f.poses[ti], f.poses[ri]) {
+        if let (Some(o), Some(r)) = (target_track[k], reference_track[k]) {
             for (p, name) in [(&o, &call.target), (&r, &call.reference)] {
                 if !p.translation.vector.iter().chain(p.rotation.coords.iter()).all(|v| v.is_finite()) {
                     anyhow::bail!("{label}: frame {k} ({:.3} s): the pose of `{name}` is not finite; expected finite poses", f.time);
@@ -263,7 +270,8 @@ pub fn learn(case: &Case, params: &LearnParams) -> anyhow::Result<Learned> {
     let t = std::time::Instant::now();
     let out = learn_tsr(&in_world, &feas, params).map_err(|e| anyhow::anyhow!("{}: {e}", case.source))?;
     let seconds = t.elapsed().as_secs_f64();
-    Ok(Learned { tsr: out.learned.transformed(&reference.inverse()), ratios: out.exploration.ratios(), seconds })
+    let skill = out.learned.trim_free_ends(&in_world, FREE_MARGIN);
+    Ok(Learned { tsr: skill.transformed(&reference.inverse()), ratios: out.exploration.ratios(), seconds })
 }
 
 /// Deepest penetration (m) a path may show in the fine re-check.

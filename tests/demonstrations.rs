@@ -161,10 +161,7 @@ fn original_snapshot_files_import_with_the_null_reported() {
 fn no_frame_of_the_default_dataset_interpenetrates() {
     use rayon::prelude::*;
     let scene = Scene::default_scene().unwrap();
-    let clean = DemoConfig {
-        noise: NoiseParams { position_sd: 0.0, rotation_sd: 0.0, drop_probability: 0.0, ..NoiseParams::default() },
-        ..DemoConfig::default()
-    };
+    let clean = DemoConfig { noise: NoiseParams::none(100.0), ..DemoConfig::default() };
     let jobs: Vec<(String, usize)> =
         ["main1", "main2", "nut", "tire"].iter().flat_map(|p| (0..9).map(move |u| (p.to_string(), u))).collect();
     let worst: Vec<_> = jobs

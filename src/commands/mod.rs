@@ -4,6 +4,7 @@ pub mod bench;
 pub mod generate;
 pub mod htn;
 pub mod identify;
+pub mod identify_seeds;
 pub mod import;
 pub mod inspect;
 pub mod pipeline;

@@ -237,7 +237,7 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
         std::slice::from_ref(&dir),
         &slhap_learning::identify::IdentifyConfig::default(),
         &variants,
-        true,
+        false,
     )?;
     let table = slhap_learning::identify::table(&crate::identification::evaluations(&results, k));
     let mut text = crate::commands::identify::table_text(&table)?;
@@ -377,20 +377,17 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
         let study = crate::commands::study::default_study(a.seed)?;
         let svg = figs.add("study_fig3.svg", "Fig. 3 of the simulated teaching study".into())?;
         crate::plots::study::draw(&study, &svg)?;
-        let points = crate::identification::noise_sweep(&NOISE_LEVELS, a.users, a.seed)?;
-        let svg = figs.add("noise.svg", format!("viability and boundary error against mocap noise ({} users per level)", a.users))?;
+        let mut points = Vec::new();
+        for kind in REPORT_NOISE {
+            points.extend(crate::identification::noise_sweep(kind, kind.default_levels(), a.users, a.seed)?);
+        }
+        let svg = figs.add(
+            "noise.svg",
+            format!("viability and boundary error against mocap noise, drift and occlusions ({} users per level)", a.users),
+        )?;
         crate::plots::identification::noise_curve(&points, &svg)?;
         let mut text = crate::commands::study::study_text(&study)?;
-        for p in &points {
-            writeln!(
-                text,
-                "noise {:.2} mm, narration spread {:.2} s: {:.1} % viable, boundary error {:.3}",
-                p.noise_mm,
-                p.narration_jitter,
-                100.0 * p.viable,
-                p.error
-            )?;
-        }
+        text.push_str(&crate::commands::plot::noise_text(&points)?);
         stages.push(("figures".into(), t.elapsed().as_secs_f64()));
         sections.push("figures (the simulated teaching study; identification against mocap noise)".into(), text);
     }
@@ -410,8 +407,9 @@ pub fn execute(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> {
     Ok(Outcome { sections: sections.list, stages, figures: figs.list, recordings, json })
 }
 
-/// Position-noise levels of the report's noise sweep (mm), as `slhap plot noise`.
-const NOISE_LEVELS: [f64; 4] = [0.5, 1.0, 2.0, 4.0];
+/// The noise kinds the report sweeps (each at `slhap plot noise`'s default levels).
+const REPORT_NOISE: [crate::identification::NoiseKind; 3] =
+    [crate::identification::NoiseKind::Position, crate::identification::NoiseKind::Drift, crate::identification::NoiseKind::Occlusion];
 
 /// Stage 1: the scene settles and every initial-state predicate is as
 /// expected (nuts and tire resting where the file puts them, nothing held,

@@ -72,13 +72,22 @@ pub enum PlotCommand {
         #[command(flatten)]
         experiments: crate::commands::recommend::ExperimentArgs,
     },
-    /// Viability and boundary error of ABCDE-density against mocap noise:
-    /// a dataset is generated at each level (narration spread scaled too).
+    /// Viability and boundary error of ABCDE-density, beside the
+    /// narration-only baseline, against one kind of recording imperfection
+    /// (or all): a dataset is generated at each level, the rest of the noise
+    /// at its default.
     Noise {
-        /// Position noise levels (mm); rotation noise is half as many degrees,
-        /// narration spread 0.6 s per mm.
-        #[arg(long, value_delimiter = ',', default_values_t = [0.5, 1.0, 2.0, 4.0])]
-        levels: Vec<f64>,
+        /// What to sweep: position (mm; rotation noise half as many degrees,
+        /// narration jitter 0.6 s per mm), drift (mm), occlusion (gaps per
+        /// marker per minute), outliers (per marker and frame), misnarration
+        /// (per utterance), or all (one panel each, default levels).
+        #[arg(long, default_value = "position")]
+        kind: String,
+        /// Levels (default per kind: position 0.5,1,2,4; drift 0,0.3,1,3;
+        /// occlusion 0,2,6,12; outliers 0,0.0005,0.002,0.01; misnarration
+        /// 0,0.05,0.1,0.2).
+        #[arg(long, value_delimiter = ',')]
+        levels: Option<Vec<f64>>,
         /// Users per dataset.
         #[arg(long, default_value_t = 9)]
         users: usize,
@@ -152,20 +161,47 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
             Ok(())
         }
         PlotCommand::Relevance { out, grid, experiments } => crate::commands::recommend::run_plot(&out, grid.as_deref(), &experiments),
-        PlotCommand::Noise { levels, users, seed, out } => {
-            let points = crate::identification::noise_sweep(&levels, users, seed)?;
-            for p in &points {
-                println!(
-                    "noise {:.2} mm, narration spread {:.2} s: {:.1} % viable, boundary error {:.3}",
-                    p.noise_mm,
-                    p.narration_jitter,
-                    100.0 * p.viable,
-                    p.error
-                );
+        PlotCommand::Noise { kind, levels, users, seed, out } => {
+            use crate::identification::NoiseKind;
+            let kinds: Vec<NoiseKind> = match kind.as_str() {
+                "all" => NoiseKind::ALL.to_vec(),
+                k => vec![NoiseKind::parse(k).ok_or_else(|| {
+                    crate::UsageError(format!("--kind `{k}`: expected all or one of {}", NoiseKind::ALL.map(|k| k.name()).join(", ")))
+                })?],
+            };
+            if levels.is_some() && kinds.len() > 1 {
+                anyhow::bail!(crate::UsageError("--levels goes with one --kind, not all".into()));
             }
+            let mut points = Vec::new();
+            for k in kinds {
+                let levels = levels.clone().unwrap_or_else(|| k.default_levels().to_vec());
+                points.extend(crate::identification::noise_sweep(k, &levels, users, seed)?);
+            }
+            print!("{}", noise_text(&points)?);
             crate::plots::identification::noise_curve(&points, &out)?;
             println!("wrote {}", out.display());
             Ok(())
         }
     }
+}
+
+/// One line per noise level: ABCDE-density beside the narration-only baseline.
+pub fn noise_text(points: &[crate::plots::identification::NoisePoint]) -> Result<String, std::fmt::Error> {
+    use std::fmt::Write as _;
+    let mut out = String::new();
+    for p in points {
+        writeln!(
+            out,
+            "{:<13} {:>8} ({}): abcde-density {:>5.1} % viable, error {:.3}; narration-only {:>5.1} %, {:.3}{}",
+            p.kind.name(),
+            p.level,
+            p.kind.unit(),
+            100.0 * p.viable,
+            p.error,
+            100.0 * p.narration_only_viable,
+            p.narration_only_error,
+            if p.unreconciled > 0 { format!("; {} narrations left out", p.unreconciled) } else { String::new() }
+        )?;
+    }
+    Ok(out)
 }

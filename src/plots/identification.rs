@@ -64,45 +64,70 @@ pub fn radar(rows: &[VariantRow], out: &Path) -> anyhow::Result<()> {
 /// One noise level's result.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct NoisePoint {
-    /// Position noise (mm s.d.).
-    pub noise_mm: f64,
-    /// Narration onset spread (s).
-    pub narration_jitter: f64,
-    /// Viable fraction (0–1).
+    /// What was varied.
+    pub kind: crate::identification::NoiseKind,
+    /// Its level (in the kind's unit).
+    pub level: f64,
+    /// ABCDE-density's viable fraction (0–1).
     pub viable: f64,
-    /// Mean boundary error.
+    /// ABCDE-density's mean boundary error.
     pub error: f64,
+    /// The narration-only baseline's viable fraction on the same data.
+    pub narration_only_viable: f64,
+    /// The narration-only baseline's mean boundary error.
+    pub narration_only_error: f64,
+    /// Narrations left out as unreconciled with the plan.
+    pub unreconciled: usize,
 }
 
-/// Viability and boundary error against noise.
+/// Viability and boundary error against each swept kind of noise, one panel per kind, with the
+/// narration-only baseline dashed.
 pub fn noise_curve(points: &[NoisePoint], out: &Path) -> anyhow::Result<()> {
-    let root = SVGBackend::new(out, (900, 520)).into_drawing_area();
+    let mut kinds: Vec<crate::identification::NoiseKind> = Vec::new();
+    for p in points {
+        if !kinds.contains(&p.kind) {
+            kinds.push(p.kind);
+        }
+    }
+    let root = SVGBackend::new(out, (900, 420 * kinds.len().max(1) as u32)).into_drawing_area();
     root.fill(&WHITE)?;
-    let x_max = points.iter().map(|p| p.noise_mm).fold(1.0, f64::max) * 1.1;
-    let mut chart = ChartBuilder::on(&root)
-        .caption("ABCDE-density against motion-capture noise (narration spread scaled with it)", ("sans-serif", 18))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(55)
-        .right_y_label_area_size(55)
-        .build_cartesian_2d(0.0..x_max, 0.0..1.05)?
-        .set_secondary_coord(0.0..x_max, 0.0..0.3);
-    chart.configure_mesh().x_desc("position noise s.d. (mm)").y_desc("viable identifications").light_line_style(WHITE.mix(0.0)).draw()?;
-    chart.configure_secondary_axes().y_desc("mean boundary error").draw()?;
-    let v: Vec<(f64, f64)> = points.iter().map(|p| (p.noise_mm, p.viable)).collect();
-    let e: Vec<(f64, f64)> = points.iter().map(|p| (p.noise_mm, p.error)).collect();
-    chart
-        .draw_series(LineSeries::new(v.clone(), COLORS[1].stroke_width(2)))?
-        .label("viable (left)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLORS[1].stroke_width(2)));
-    chart.draw_series(v.iter().map(|p| Circle::new(*p, 4, COLORS[1].filled())))?;
-    chart
-        .draw_secondary_series(LineSeries::new(e.clone(), COLORS[3].stroke_width(2)))?
-        .label("boundary error (right)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLORS[3].stroke_width(2)));
-    chart.draw_secondary_series(e.iter().map(|p| Circle::new(*p, 4, COLORS[3].filled())))?;
-    chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.85), (x_max, 0.85)], BLACK.mix(0.3))))?;
-    chart.configure_series_labels().position(SeriesLabelPosition::LowerLeft).background_style(WHITE.mix(0.9)).border_style(BLACK).draw()?;
+    let panels = root.split_evenly((kinds.len().max(1), 1));
+    for (kind, area) in kinds.iter().zip(panels.iter()) {
+        let ps: Vec<&NoisePoint> = points.iter().filter(|p| p.kind == *kind).collect();
+        let x_max = ps.iter().map(|p| p.level).fold(0.0, f64::max).max(1e-9) * 1.1;
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("ABCDE-density against {} (dashed: narration-only)", kind.unit()), ("sans-serif", 18))
+            .margin(15)
+            .x_label_area_size(45)
+            .y_label_area_size(55)
+            .right_y_label_area_size(55)
+            .build_cartesian_2d(0.0..x_max, 0.0..1.05)?
+            .set_secondary_coord(0.0..x_max, 0.0..0.3);
+        chart.configure_mesh().x_desc(kind.unit()).y_desc("viable identifications").light_line_style(WHITE.mix(0.0)).draw()?;
+        chart.configure_secondary_axes().y_desc("mean boundary error").draw()?;
+        let series = |f: fn(&NoisePoint) -> f64| -> Vec<(f64, f64)> { ps.iter().map(|p| (p.level, f(p))).collect() };
+        let (v, e) = (series(|p| p.viable), series(|p| p.error));
+        let (bv, be) = (series(|p| p.narration_only_viable), series(|p| p.narration_only_error));
+        chart
+            .draw_series(LineSeries::new(v.clone(), COLORS[3].stroke_width(2)))?
+            .label("viable (left)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLORS[3].stroke_width(2)));
+        chart.draw_series(v.iter().map(|p| Circle::new(*p, 4, COLORS[3].filled())))?;
+        chart.draw_series(DashedLineSeries::new(bv, 6, 4, COLORS[3].stroke_width(1)))?;
+        chart
+            .draw_secondary_series(LineSeries::new(e.clone(), COLORS[5].stroke_width(2)))?
+            .label("boundary error (right)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], COLORS[5].stroke_width(2)));
+        chart.draw_secondary_series(e.iter().map(|p| Circle::new(*p, 4, COLORS[5].filled())))?;
+        chart.draw_secondary_series(DashedLineSeries::new(be, 6, 4, COLORS[5].stroke_width(1)))?;
+        chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.85), (x_max, 0.85)], BLACK.mix(0.3))))?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerLeft)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+    }
     root.present()?;
     Ok(())
 }

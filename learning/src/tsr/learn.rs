@@ -74,6 +74,33 @@ impl LearnedTsr {
     pub fn guiding_tsrs(&self) -> Vec<Tsr> {
         self.guiding.iter().map(|g| g.tsr.clone()).collect()
     }
+
+    /// The same constraints between nearer ends: the start and goal moved along `trajectory`
+    /// (the demonstration it was learned from) to at most `margin` (m of travel) outside the
+    /// first and last bounded segments. A demonstration's free motion before and after its
+    /// passage is transition (seed 001 sec. III: transitions are planned on the fly, and an
+    /// identified trajectory that keeps some of one is less reusable); its unbounded segments
+    /// hold any pose, so only the ends change. Without a bounded segment nothing changes.
+    pub fn trim_free_ends(&self, trajectory: &[Isometry3<f64>], margin: f64) -> LearnedTsr {
+        let bounded: Vec<&GuidingSegment> = self.guiding.iter().filter(|g| !g.unbounded).collect();
+        let (Some(first), Some(last)) = (bounded.first(), bounded.last()) else { return self.clone() };
+        if trajectory.len() < 2 {
+            return self.clone();
+        }
+        let n = trajectory.len();
+        let step = |i: usize| (trajectory[i + 1].translation.vector - trajectory[i].translation.vector).norm();
+        let (mut i0, mut travel) = (first.start.min(n - 1), 0.0);
+        while i0 > 0 && travel + step(i0 - 1) <= margin {
+            travel += step(i0 - 1);
+            i0 -= 1;
+        }
+        let (mut i1, mut travel) = (last.end.min(n - 1), 0.0);
+        while i1 + 1 < n && travel + step(i1) <= margin {
+            travel += step(i1);
+            i1 += 1;
+        }
+        LearnedTsr { start: trajectory[i0], goal: trajectory[i1], ..self.clone() }
+    }
 }
 
 /// Learning's full output: the constraints and the exploration behind them (samples, queries).
@@ -177,6 +204,25 @@ mod tests {
         for p in &demo[g.start..g.end] {
             assert!(moved.guiding[l.guiding.iter().position(|x| x == g).unwrap()].tsr.distance(&(reference * p)) < 1e-9);
         }
+    }
+
+    #[test]
+    fn free_ends_are_trimmed_to_the_margin_around_the_passage() {
+        let scene = PegSlot::default();
+        let demo = demonstration();
+        let l = learn_tsr(&demo, &scene, &LearnParams::default()).unwrap().learned;
+        let first = l.guiding.iter().find(|g| !g.unbounded).unwrap().start;
+        let last = l.guiding.iter().rev().find(|g| !g.unbounded).unwrap().end.min(demo.len() - 1);
+        let t = l.trim_free_ends(&demo, 0.01);
+        let at = |p: &Isometry3<f64>| demo.iter().position(|q| q == p).unwrap();
+        let (i0, i1) = (at(&t.start), at(&t.goal));
+        assert!(i0 <= first && i1 >= last && (i0, i1) != (0, demo.len() - 1), "{i0}..{i1} around {first}..{last}");
+        let travel = |a: usize, b: usize| (a..b).map(|i| (demo[i + 1].translation.vector - demo[i].translation.vector).norm()).sum::<f64>();
+        assert!(travel(i0, first) <= 0.01 + 1e-12 && travel(last, i1) <= 0.01 + 1e-12);
+        assert_eq!((t.guiding.clone(), t.waypoints.clone()), (l.guiding.clone(), l.waypoints.clone()));
+        // A margin longer than the demonstration keeps its ends.
+        let all = l.trim_free_ends(&demo, 10.0);
+        assert_eq!((all.start, all.goal), (demo[0], demo[demo.len() - 1]));
     }
 
     #[test]
