@@ -88,7 +88,7 @@ fn doubled_noise_and_widened_narration_keep_viability_above_85_percent() {
 
 #[test]
 fn every_realism_feature_on_still_identifies_every_primitive_and_reports_narration_mistakes() {
-    let d = dataset_of("identify_realism", 1, 4, &["--misnarrate", "0.1", "--occlusions", "6", "--outliers", "0.002", "--drift-mm", "1"]);
+    let d = dataset_of("identify_realism", 1, 10, &["--misnarrate", "0.1", "--occlusions", "6", "--outliers", "0.002", "--drift-mm", "1"]);
     let t = json(&slhap(&["identify", d.to_str().unwrap(), "--json"]));
     let users = t["users"].as_array().unwrap();
     assert_eq!(users.len(), 1);
@@ -108,7 +108,7 @@ fn every_realism_feature_on_still_identifies_every_primitive_and_reports_narrati
     for u in reported {
         println!("{}", u["message"].as_str().unwrap());
     }
-    assert!(mistakes > 0, "seed 4 makes narration mistakes at a 10 % rate");
+    assert!(mistakes > 0, "seed 10 makes narration mistakes at a 10 % rate");
     assert_eq!(reported.len(), mistakes);
 }
 

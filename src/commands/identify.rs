@@ -46,6 +46,9 @@ pub struct IdentifyArgs {
     /// Node budget of step D's branch and bound (default 2000000).
     #[arg(long)]
     node_budget: Option<u64>,
+    /// Step D excludes only overlaps, not occurrences out of the narration's order.
+    #[arg(long)]
+    unordered: bool,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -141,6 +144,9 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
     }
     if let Some(n) = a.node_budget {
         config.selection.node_budget = n;
+    }
+    if a.unordered {
+        config.keep_order = false;
     }
     match a.intervals.as_deref() {
         None => {}

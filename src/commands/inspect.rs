@@ -90,6 +90,20 @@ pub fn run(a: InspectArgs) -> anyhow::Result<()> {
             println!("    {:>2}. {:7.2} s  (+{:.2} s)  {:<46} {}", i + 1, u.onset, u.duration, u.text, gt);
         }
     }
+    let mistakes: Vec<String> = d
+        .ground_truth
+        .iter()
+        .filter_map(|g| match &g.narration {
+            slhap_sim::demonstration::NarrationTruth::Spoken => None,
+            slhap_sim::demonstration::NarrationTruth::Skipped => Some(format!("step {} ({}) not narrated", g.index + 1, g.call)),
+            slhap_sim::demonstration::NarrationTruth::WrongReference { said } => {
+                Some(format!("step {} ({}) narrated with `{said}`", g.index + 1, g.call))
+            }
+        })
+        .collect();
+    if !mistakes.is_empty() {
+        println!("  narration mistakes (ground truth): {}", mistakes.join("; "));
+    }
     if !d.snapshots.is_empty() {
         println!("  snapshots: {} ({} features each)", d.snapshots.len(), d.snapshots[0].features.len());
     }

@@ -37,6 +37,8 @@ pub const MIN_LIFT: f64 = 0.03;
 pub const RELEASE_HEIGHT: f64 = 0.002;
 /// Clearance of each open finger from the nut's flats as it descends on a nut (m).
 pub const NUT_CLEARANCE: f64 = 0.0015;
+/// Object paths planned for an insertion before its failure to be reachable is final.
+pub const PLAN_ATTEMPTS: usize = 3;
 /// Wall-clock limit of one CBiRRT object path (s).
 pub const OBJECT_TIME_LIMIT: f64 = 30.0;
 /// Iteration budget of one CBiRRT object path.
@@ -101,6 +103,28 @@ impl Execution {
         grasp: &Isometry3<f64>,
         spin_free: bool,
     ) -> Result<JointPath, Failure> {
+        let path = self.place_object_path(object, objects, grasp, spin_free)?;
+        self.run_placed(&path)?;
+        Ok(path)
+    }
+
+    /// Moves to the start of a placed path without collision and tracks it.
+    fn run_placed(&mut self, path: &JointPath) -> Result<(), Failure> {
+        let checker = self.checker()?;
+        let seed = self.next_seed();
+        self.planning += transition(&mut self.world, &checker, &path.config(0), seed)?;
+        track_arm(&mut self.world, &path.arm, &path.times)
+    }
+
+    /// The joint path that carries the held `object` along `objects` (see
+    /// [`Self::run_object_path`]), without moving: an error here leaves the robot where it is.
+    fn place_object_path(
+        &mut self,
+        object: ObjectId,
+        objects: &[Isometry3<f64>],
+        grasp: &Isometry3<f64>,
+        spin_free: bool,
+    ) -> Result<JointPath, Failure> {
         let tips: Vec<Isometry3<f64>> = objects.iter().map(|o| o * grasp.inverse()).collect();
         let t = std::time::Instant::now();
         let checker = self.checker()?;
@@ -139,12 +163,8 @@ impl Execution {
                 }
             }
         }
-        let path = placed?;
         self.planning += t.elapsed().as_secs_f64();
-        let seed = self.next_seed();
-        self.planning += transition(&mut self.world, &checker, &path.config(0), seed)?;
-        track_arm(&mut self.world, &path.arm, &path.times)?;
-        Ok(path)
+        placed
     }
 
     /// Tracks `tips` from where the arm is, with the base held.
@@ -407,23 +427,40 @@ impl Execution {
                 self.planning += t.elapsed().as_secs_f64();
                 let at = self.world.object_pose(reference);
                 let l = if inserting { Self::seated_on(&feas, &at, learned)? } else { learned.transformed(&at) };
-                let planned = self.object_path(&feas, &l)?;
-                let dense = match (is_nut, &self.world.scene().get(reference).shape) {
-                    (true, slhap_sim::scene::ShapeSpec::Stud { length, .. }) => {
-                        densify(&along_axis(&planned, &self.world.object_pose(reference), *length, inserting))
-                    }
-                    _ => densify(&planned),
+                let stud = match &self.world.scene().get(reference).shape {
+                    slhap_sim::scene::ShapeSpec::Stud { length, .. } if is_nut => Some((self.world.object_pose(reference), *length)),
+                    _ => None,
+                };
+                let dense_path = |planned: &[Isometry3<f64>]| match &stud {
+                    Some((pose, length)) => densify(&along_axis(planned, pose, *length, inserting)),
+                    None => densify(planned),
                 };
                 // A nut's path starts at the demonstrated pose above the stud; a wheel's top
                 // part is left to the transition (see [`REACH_TOP`]).
-                let cut = |grasp: &Isometry3<f64>| if is_nut { &dense[..] } else { within_reach(&dense, grasp) };
+                let cut = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| -> Vec<Isometry3<f64>> {
+                    if is_nut { dense.to_vec() } else { within_reach(dense, grasp).to_vec() }
+                };
                 let end;
                 if inserting {
+                    // CBiRRT is randomised: a path the arm cannot follow from any base pose is
+                    // planned again (the robot has not moved yet), up to PLAN_ATTEMPTS times.
                     let grasp = self.held_grasp(object, call.primitive.name())?;
-                    end = cut(&grasp).last().copied();
-                    self.run_object_path(object, cut(&grasp), &grasp, is_nut)?;
+                    let mut attempt = 0;
+                    let (objects, path) = loop {
+                        attempt += 1;
+                        let objects = cut(&dense_path(&self.object_path(&feas, &l)?), &grasp);
+                        match self.place_object_path(object, &objects, &grasp, is_nut) {
+                            Ok(p) => break (objects, p),
+                            Err(e) if e.class == FailureClass::Ik && attempt < PLAN_ATTEMPTS => continue,
+                            Err(e) => return Err(e),
+                        }
+                    };
+                    end = objects.last().copied();
+                    self.run_placed(&path)?;
                     self.release_and_retreat(APPROACH)?;
                 } else {
+                    let dense = dense_path(&self.object_path(&feas, &l)?);
+                    let cut = |grasp: &Isometry3<f64>| cut(&dense, grasp);
                     let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
                     let grasp = if is_nut {
                         self.grasp_nut(object, after)?

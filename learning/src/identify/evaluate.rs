@@ -506,6 +506,39 @@ mod tests {
     }
 
     #[test]
+    fn detections_match_by_essential_overlap_and_count_false_positives() {
+        let occ = |demo, start: f64| OccurrenceTruth {
+            demo,
+            section: (start - 2.0, start + 6.0),
+            span: TruthSpan {
+                start,
+                end: start + 4.0,
+                start_band: (start - 0.2, start + 0.2),
+                end_band: (start + 3.8, start + 4.2),
+                essential: (start + 1.0, start + 3.0),
+            },
+        };
+        let truth = vec![PrimitiveTruth { primitive: "Screw".into(), occurrences: vec![occ(0, 10.0), occ(1, 20.0)] }];
+        let det = |demo, start, end, eligible: Vec<usize>| Detection { primitive: "Screw".into(), demo, start, end, eligible };
+        // Occurrence 0 is found (the larger overlap wins), occurrence 1 only partly.
+        let chosen = vec![det(0, 11.5, 12.0, vec![0]), det(0, 10.0, 14.0, vec![0]), det(1, 21.5, 22.0, vec![1])];
+        let mut all = chosen.clone();
+        all.push(det(0, 30.0, 31.0, vec![0]));
+        // A detection on another signal cannot stand for an occurrence it is not eligible for.
+        all.push(det(1, 20.0, 24.0, vec![]));
+        let e = evaluate_detections(&["Screw".to_string()], &chosen, &all, &truth).unwrap();
+        assert_eq!(e.method, Method::GrammarVizAlone);
+        assert_eq!(e.items.len(), 2);
+        assert!(e.items[0].viable() && e.items[0].score.unwrap().error == 0.0);
+        assert!(!e.items[1].viable());
+        assert_eq!(e.false_positives, Some((5, 4)));
+        let rows = variant_table(&[e]);
+        assert!((rows[0].false_positive_rate.unwrap() - 0.8).abs() < 1e-12);
+        assert_eq!(Method::try_from("grammarviz-alone".to_string()).unwrap(), Method::GrammarVizAlone);
+        assert_eq!(serde_json::to_string(&Method::NarrationOnly).unwrap(), "\"narration-only\"");
+    }
+
+    #[test]
     fn table_rows_aggregate_viable_items_only() {
         let item = |p: &str, viable: bool, error: f64| ScoredItem {
             primitive: p.into(),

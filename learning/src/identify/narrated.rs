@@ -303,3 +303,37 @@ pub fn truth_of(input: &NarratedInput, demos: &[&Demonstration]) -> Result<Vec<P
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use slhap_sim::task::Primitive;
+
+    fn call(p: Primitive, reference: &str) -> PrimitiveCall {
+        PrimitiveCall { primitive: p, target: "nut 1".into(), reference: reference.into() }
+    }
+
+    #[test]
+    fn alignment_finds_skipped_wrong_and_unplanned_utterances() {
+        let plan = vec![
+            call(Primitive::PickUpNut, "table"),
+            call(Primitive::Screw, "left hub stud 1"),
+            call(Primitive::Unscrew, "left hub stud 1"),
+            call(Primitive::PutDownNut, "table"),
+        ];
+        // Exactly as planned.
+        assert_eq!(align_with_plan(&plan, &plan), (vec![Some(0), Some(1), Some(2), Some(3)], vec![]));
+        // The Screw is not narrated, the Unscrew names another stud, a Hang nobody planned.
+        let said = vec![
+            call(Primitive::PickUpNut, "table"),
+            call(Primitive::Unscrew, "left hub stud 2"),
+            call(Primitive::Hang, "left hub"),
+            call(Primitive::PutDownNut, "table"),
+        ];
+        let (of, skipped) = align_with_plan(&said, &plan);
+        assert_eq!(of, vec![Some(0), Some(2), None, Some(3)]);
+        assert_eq!(skipped, vec![1]);
+        // Nothing said: every step skipped.
+        assert_eq!(align_with_plan(&[], &plan).1, vec![0, 1, 2, 3]);
+    }
+}

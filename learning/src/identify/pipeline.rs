@@ -109,6 +109,14 @@ pub struct IdentifyConfig {
     pub max_candidates: usize,
     /// Step E's DTW.
     pub dtw: DtwBand,
+    /// Step D: the chosen occurrences keep the narration's order (see `selection`); off, only
+    /// overlaps are excluded, as the seed states it.
+    #[serde(default = "keep_order_default")]
+    pub keep_order: bool,
+}
+
+fn keep_order_default() -> bool {
+    true
 }
 
 impl Default for IdentifyConfig {
@@ -121,6 +129,7 @@ impl Default for IdentifyConfig {
             selection: SelectionConfig::default(),
             max_candidates: 200,
             dtw: DtwBand::Full,
+            keep_order: true,
         }
     }
 }
@@ -129,7 +138,8 @@ impl IdentifyConfig {
     /// The seeds' algorithm as published: no one-per-section filter, net utility averaged over
     /// the motif's own occurrences, GrammarViz's rule intervals.
     pub fn seed() -> Self {
-        let mut c = IdentifyConfig { one_per_section: false, net_utility: NetUtility::MotifMean, ..IdentifyConfig::default() };
+        let mut c =
+            IdentifyConfig { one_per_section: false, net_utility: NetUtility::MotifMean, keep_order: false, ..IdentifyConfig::default() };
         c.sweep.intervals = super::rules::IntervalConvention::GrammarViz;
         c
     }
@@ -294,12 +304,17 @@ pub fn mine(problems: &[PrimitiveOccurrences], config: &IdentifyConfig) -> Resul
         .collect()
 }
 
-fn selection_candidate(concat: &Concatenated, c: &Candidate) -> SelectionCandidate {
+fn selection_candidate(concat: &Concatenated, c: &Candidate, keep_order: bool) -> SelectionCandidate {
     let intervals = c
         .spans
         .iter()
         .filter_map(|s| concat.locate(*s))
-        .map(|(sec, start, end)| TimeInterval { demo: concat.sections[sec].demo, start, end, step: concat.sections[sec].step })
+        .map(|(sec, start, end)| TimeInterval {
+            demo: concat.sections[sec].demo,
+            start,
+            end,
+            step: concat.sections[sec].step.filter(|_| keep_order),
+        })
         .collect();
     SelectionCandidate { utility: c.net_utility, intervals }
 }
@@ -313,8 +328,11 @@ pub fn finish(mined: &[MinedPrimitive], config: &IdentifyConfig, variant: Varian
         .iter()
         .map(|r| if config.max_candidates > 0 && r.len() > config.max_candidates { &r[..config.max_candidates] } else { &r[..] })
         .collect();
-    let sel_cands: Vec<Vec<SelectionCandidate>> =
-        mined.iter().zip(&considered).map(|(m, cs)| cs.iter().map(|c| selection_candidate(&m.concat, c)).collect()).collect();
+    let sel_cands: Vec<Vec<SelectionCandidate>> = mined
+        .iter()
+        .zip(&considered)
+        .map(|(m, cs)| cs.iter().map(|c| selection_candidate(&m.concat, c, config.keep_order)).collect())
+        .collect();
     let outcome = if variant.global_selection() { select_global(&sel_cands, &config.selection) } else { select_independent(&sel_cands) };
     let primitives = mined
         .par_iter()
