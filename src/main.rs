@@ -1,14 +1,14 @@
 //! `slhap`: narrated robot demonstrations from a physics simulation — the
 //! command line that ties the crates together.
 
+mod args;
 mod commands;
-mod dataset;
-mod identification;
-mod move_execution;
+mod interrupt;
+mod pipeline;
 mod plots;
-mod primitive_tsr;
+mod progress;
 mod scene_arg;
-mod validation;
+mod text;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -36,7 +36,7 @@ enum Command {
     Sim(commands::sim::SimArgs),
     /// The main job: check the default scene, generate and record the default
     /// dataset, learn from it, execute what was learned, and report each stage.
-    Pipeline(commands::pipeline::PipelineArgs),
+    Pipeline(args::PipelineArgs),
     /// The pipeline's report as an HTML page in --out, with every figure of
     /// the earlier commands and links to the recordings.
     Report(commands::report::ReportArgs),

@@ -2,7 +2,9 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+pub mod dataset;
 pub mod episode;
+pub mod generate;
 mod json_messages;
 pub mod layout;
 mod meta;
@@ -15,7 +17,9 @@ mod tf;
 pub mod time;
 pub mod write;
 
+pub use dataset::{DEFAULT_PLANS, DatasetError, load_users, load_users_at, recording_files, scene_objects};
 pub use episode::{AgentAction, AgentObservation, AgentReward, Episode, EpisodeWriter, read_episode, read_episode_bytes};
+pub use generate::{Dataset, GenerateError, Generated, file_name, generate, generate_default};
 pub use meta::{RecordingStatus, TopicCounts};
 pub use read::{ReadError, ReadErrorKind, Recording, read_demonstration, read_recording, read_recording_bytes};
 pub use recover::{RecoveredFile, RecoveryReport, recover_bytes, recover_file};

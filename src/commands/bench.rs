@@ -114,15 +114,16 @@ fn physics(scene: Option<&str>, runs: usize, seconds: f64, json: bool) -> anyhow
 
 fn generation(users: usize, seed: u64, json: bool) -> anyhow::Result<()> {
     use slhap_sim::demonstration::{DemoConfig, UserStyle, demonstrate};
-    use slhap_sim::task::Plan;
-    let scene = slhap_sim::Scene::default_scene()?;
-    let plans: Vec<Plan> = crate::dataset::DEFAULT_PLANS.iter().map(|p| Plan::builtin(p)).collect::<Result<_, _>>()?;
+    let (scene, plans) = slhap_recorder::generate::default_plans()?;
     let dir = std::env::temp_dir().join(format!("slhap-bench-{}", std::process::id()));
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let mut rows = Vec::new();
     for threads in [1, cores] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
-        let ds = pool.install(|| crate::dataset::generate(&scene, &plans, users, seed, &DemoConfig::default(), &dir, !json))?;
+        let bar = crate::progress::Bar::new(!json);
+        let ds =
+            pool.install(|| slhap_recorder::generate(&scene, &plans, users, seed, &DemoConfig::default(), &dir, None, &|p| bar.report(p)))?;
+        drop(bar);
         let _ = std::fs::remove_dir_all(&dir);
         let x = ds.seconds() / ds.wall_seconds;
         rows.push(serde_json::json!({"threads": threads, "demonstration_seconds": ds.seconds(), "wall_seconds": ds.wall_seconds,
@@ -137,7 +138,7 @@ fn generation(users: usize, seed: u64, json: bool) -> anyhow::Result<()> {
                 p,
                 &UserStyle::draw(seed, u),
                 "user",
-                crate::dataset::demo_seed(seed, &p.name, u),
+                slhap_sim::demonstration::demo_seed(seed, &p.name, u),
                 &DemoConfig::default(),
                 None,
             )
@@ -156,7 +157,7 @@ fn generation(users: usize, seed: u64, json: bool) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&serde_json::json!({"generation": rows, "write": write}))?);
         return Ok(());
     }
-    println!("generation + recording of {users} users × {}, contact-faithful step (1/480 s):", crate::dataset::DEFAULT_PLANS.join(", "));
+    println!("generation + recording of {users} users × {}, contact-faithful step (1/480 s):", slhap_sim::task::DEFAULT_PLANS.join(", "));
     for r in &rows {
         println!(
             "  {} thread(s): {:.0} s of demonstration in {:.1} s = {:.0}× real time ({:.0}× per thread)",

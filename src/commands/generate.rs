@@ -2,70 +2,11 @@
 //! youBot move demonstrations, recorded to MCAP.
 
 use crate::UsageError;
+use crate::args::NoiseArgs;
 use clap::Args;
-use slhap_sim::demonstration::{DemoConfig, MoveExperiment, NoiseParams, demonstrate_moves};
+use slhap_sim::demonstration::{DemoConfig, MoveExperiment, demonstrate_moves};
 use slhap_sim::task::Plan;
 use std::path::PathBuf;
-
-/// Motion-capture noise and narration options, shared by the generating
-/// commands; each defaults to `NoiseParams::default()`.
-#[derive(Args, Clone, Copy)]
-pub struct NoiseArgs {
-    /// White position noise on every recorded pose (s.d., mm; default 1).
-    #[arg(long)]
-    pub noise_mm: Option<f64>,
-    /// Rotation noise on every recorded pose (s.d. per axis, degrees; default 0.5).
-    #[arg(long)]
-    pub noise_deg: Option<f64>,
-    /// Probability that a motion-capture frame is dropped (default 0.01).
-    #[arg(long)]
-    pub drop: Option<f64>,
-    /// Per-utterance jitter of the narration's onset on top of the user's
-    /// habit (s; default 0.6).
-    #[arg(long)]
-    pub narration_jitter: Option<f64>,
-    /// Slowly drifting bias of every marker (stationary s.d., mm; default 0.3).
-    #[arg(long)]
-    pub drift_mm: Option<f64>,
-    /// Occlusion gaps (0.1–1 s) per marker per minute (default 2).
-    #[arg(long)]
-    pub occlusions: Option<f64>,
-    /// Probability per marker and frame of a single-frame outlier of 2–8 cm
-    /// (default 0.0005).
-    #[arg(long)]
-    pub outliers: Option<f64>,
-    /// Probability per utterance of a narration mistake: a wrong reference
-    /// object or a skipped utterance (default 0).
-    #[arg(long)]
-    pub misnarrate: Option<f64>,
-}
-
-impl NoiseArgs {
-    /// The noise parameters, checked.
-    pub fn params(&self) -> Result<NoiseParams, UsageError> {
-        let d = NoiseParams::default();
-        let ok = |name: &str, v: Option<f64>, default: f64, hi: f64| {
-            let v = v.unwrap_or(default);
-            if v.is_finite() && (0.0..=hi).contains(&v) {
-                Ok(v)
-            } else {
-                Err(UsageError(format!("--{name} {v}: expected a number from 0 to {hi}")))
-            }
-        };
-        Ok(NoiseParams {
-            position_sd: ok("noise-mm", self.noise_mm, d.position_sd * 1000.0, 50.0)? / 1000.0,
-            rotation_sd: ok("noise-deg", self.noise_deg, d.rotation_sd.to_degrees(), 30.0)?.to_radians(),
-            drop_probability: ok("drop", self.drop, d.drop_probability, 0.5)?,
-            rate_hz: d.rate_hz,
-            narration_jitter: ok("narration-jitter", self.narration_jitter, d.narration_jitter, 5.0)?,
-            drift_sd: ok("drift-mm", self.drift_mm, d.drift_sd * 1000.0, 20.0)? / 1000.0,
-            drift_time: d.drift_time,
-            occlusions_per_minute: ok("occlusions", self.occlusions, d.occlusions_per_minute, 60.0)?,
-            outlier_probability: ok("outliers", self.outliers, d.outlier_probability, 0.1)?,
-            misnarration_rate: ok("misnarrate", self.misnarrate, d.misnarration_rate, 1.0)?,
-        })
-    }
-}
 
 /// Arguments of `slhap generate`.
 #[derive(Args)]
@@ -105,7 +46,10 @@ pub fn run(a: GenerateArgs) -> anyhow::Result<()> {
         p.check(&scene).map_err(|e| UsageError(e.to_string()))?;
     }
     let config = DemoConfig { noise: a.noise.params()?, ..DemoConfig::default() };
-    let ds = crate::dataset::generate(&scene, &plans, a.users, a.seed, &config, &a.out, !a.json)?;
+    let bar = crate::progress::Bar::new(!a.json);
+    let stop = crate::interrupt::flag();
+    let ds = slhap_recorder::generate(&scene, &plans, a.users, a.seed, &config, &a.out, Some(&stop), &|p| bar.report(p))?;
+    drop(bar);
     print_dataset(&ds, a.json)
 }
 
@@ -157,7 +101,7 @@ pub fn run_moves(a: GenerateMovesArgs) -> anyhow::Result<()> {
 }
 
 /// Prints a dataset report: files, sizes, corrections, speed.
-fn print_dataset(ds: &crate::dataset::Dataset, json: bool) -> anyhow::Result<()> {
+fn print_dataset(ds: &slhap_recorder::Dataset, json: bool) -> anyhow::Result<()> {
     if json {
         println!("{}", serde_json::to_string_pretty(ds)?);
         return Ok(());

@@ -7,12 +7,9 @@ use anyhow::Context;
 use clap::{Args, Subcommand};
 use rand::SeedableRng;
 use slhap_learning::hierarchy::{
-    HddlOptions, Htn, NarratedSession, ObjectCatalog, SceneState, TeacherPopulation, TireRotation, learn_from_narration, teach, to_dot,
-    to_hddl,
+    HddlOptions, Htn, NarratedSession, ObjectCatalog, TeacherPopulation, TireRotation, learn_narrated, scene_state, teach, to_dot, to_hddl,
 };
 use slhap_sim::Scene;
-use slhap_sim::demonstration::Demonstration;
-use slhap_sim::task::{Plan, PrimitiveCall, SymbolicState, parse_narration};
 use std::path::{Path, PathBuf};
 
 /// `slhap htn …`.
@@ -100,59 +97,19 @@ pub fn run(c: HtnCommand) -> anyhow::Result<()> {
     }
 }
 
-/// The symbolic start state of a scene, for the learner.
-pub fn scene_state(scene: &Scene, catalog: &ObjectCatalog) -> anyhow::Result<SceneState> {
-    SceneState::from_symbolic(catalog, &SymbolicState::from_scene(scene)).with_context(|| format!("scene `{}`", scene.name))
-}
-
-/// The narrated primitives of a demonstration (`label` names it in errors), parsed with the
-/// narration grammar, and the state its plan starts in.
-pub fn narrated_calls(demo: &Demonstration, label: &str) -> anyhow::Result<(ObjectCatalog, SceneState, Vec<PrimitiveCall>)> {
-    let scene = crate::primitive_tsr::attached_scene(demo, label)?;
-    let catalog = ObjectCatalog::from_scene(&scene);
-    let objects = catalog.narration_objects();
-    let mut calls = Vec::new();
-    for u in &demo.narration {
-        calls.push(
-            parse_narration(&u.text, &objects)
-                .map_err(|e| anyhow::anyhow!("{label}: utterance at {:.2} s \"{}\": {e}", u.onset, u.text))?,
-        );
-    }
-    if calls.is_empty() {
-        anyhow::bail!("{label}: the recording has no narration; expected narrated primitives");
-    }
-    // The plan's own start state where it is built in (main2 keeps a nut on
-    // a stud), else the scene's.
-    let symbolic = match Plan::builtin(&demo.meta.plan) {
-        Ok(plan) => plan.check(&scene).map_err(|e| anyhow::anyhow!("{label}: {e}"))?.into_iter().next().unwrap_or_default(),
-        Err(_) => SymbolicState::from_scene(&scene),
-    };
-    let state = SceneState::from_symbolic(&catalog, &symbolic).with_context(|| format!("{label}: start state"))?;
-    Ok((catalog, state, calls))
-}
-
 /// Learns the HTN of a recording's narration with a simulated teacher.
-pub fn learn_recording(path: &Path, accept: f64, seed: u64) -> anyhow::Result<(ObjectCatalog, NarratedSession)> {
-    let rec = slhap_recorder::read::read_recording(path)?;
-    learn_narrated(&rec.demonstration, &path.display().to_string(), accept, seed)
-}
-
-/// Learns an HTN from the narration of `demo` (`label` names it in errors) with a simulated
-/// teacher who accepts each suggestion with probability `accept`, seeded by `seed`.
-pub fn learn_narrated(demo: &Demonstration, label: &str, accept: f64, seed: u64) -> anyhow::Result<(ObjectCatalog, NarratedSession)> {
+fn learn_recording(path: &Path, accept: f64, seed: u64) -> anyhow::Result<NarratedSession> {
     if !(0.0..=1.0).contains(&accept) {
         return Err(UsageError(format!("--accept {accept}: expected a probability in [0, 1]")).into());
     }
-    let (catalog, state, calls) = narrated_calls(demo, label)?;
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let s = learn_from_narration(&catalog, &state, &calls, accept, &mut rng).with_context(|| label.to_string())?;
-    Ok((catalog, s))
+    let rec = slhap_recorder::read::read_recording(path)?;
+    Ok(learn_narrated(&rec.demonstration, &path.display().to_string(), accept, seed)?.1)
 }
 
 fn run_learn(a: LearnArgs) -> anyhow::Result<()> {
     let htn = match (&a.from, a.rotation) {
         (Some(path), _) => {
-            let (_, s) = learn_recording(path, a.accept, a.seed)?;
+            let s = learn_recording(path, a.accept, a.seed)?;
             if a.transcript {
                 for e in &s.transcript {
                     println!("{:>8}: {}", e.speaker, e.text);
@@ -190,7 +147,7 @@ fn run_learn(a: LearnArgs) -> anyhow::Result<()> {
 }
 
 /// Loads an HTN file and the scene whose objects it names.
-pub fn load_htn(file: &Path, scene: Option<&str>) -> anyhow::Result<(Htn, Scene, ObjectCatalog)> {
+fn load_htn(file: &Path, scene: Option<&str>) -> anyhow::Result<(Htn, Scene, ObjectCatalog)> {
     let text = std::fs::read_to_string(file).with_context(|| format!("cannot read {}", file.display()))?;
     let candidates: Vec<Scene> = match scene {
         Some(s) => vec![crate::scene_arg::load_scene(Some(s))?],
@@ -237,7 +194,7 @@ fn run_hddl(a: HddlArgs) -> anyhow::Result<()> {
         let task = TireRotation::four_hub_car();
         (task.initial.clone(), Some(task.goal.clone()))
     } else {
-        (scene_state(&scene, &catalog)?, None)
+        (scene_state(&scene, &catalog).with_context(|| format!("scene `{}`", scene.name))?, None)
     };
     let stem = a.file.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "slhap".into());
     let ex =

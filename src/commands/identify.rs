@@ -3,10 +3,10 @@
 //! `--compare-variants`.
 
 use crate::UsageError;
-use crate::identification::{evaluations, identify_paths};
+use crate::args::parse_variant;
+use crate::text::identification::{table_text, variant_rows_text};
 use clap::Args;
-use slhap_learning::identify::{IdentifyConfig, Method, Table, Variant, VariantRow, table, variant_table};
-use std::fmt::Write as _;
+use slhap_learning::identify::{IdentifyConfig, UserResult, Variant, all_evaluations, evaluations, identify_users, table, variant_table};
 use std::path::PathBuf;
 
 /// Arguments of `slhap identify`.
@@ -55,72 +55,6 @@ pub struct IdentifyArgs {
 }
 
 /// Parses a variant name.
-pub fn parse_variant(s: &str) -> Result<Variant, UsageError> {
-    Variant::ALL
-        .into_iter()
-        .find(|v| v.name() == s)
-        .ok_or_else(|| UsageError(format!("--variant `{s}`: expected one of {}", Variant::ALL.map(|v| v.name()).join(", "))))
-}
-
-/// Prints Table I.
-pub fn table_text(t: &Table) -> Result<String, std::fmt::Error> {
-    let mut out = String::new();
-    writeln!(out, "{:<14} {:>13} {:>8} {:>14}", "primitive", "viable", "", "error mean (sd)")?;
-    for r in t.rows.iter().chain(std::iter::once(&t.all)) {
-        writeln!(
-            out,
-            "{:<14} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})",
-            r.primitive,
-            r.viable,
-            r.total,
-            100.0 * r.viable_fraction(),
-            r.error_mean,
-            r.error_sd
-        )?;
-    }
-    Ok(out)
-}
-
-/// Prints Table II's rows: method, steps, viable, error, and GrammarViz's false-positive rate.
-pub fn variant_rows_text(rows: &[VariantRow]) -> Result<String, std::fmt::Error> {
-    let mut out = String::new();
-    writeln!(out, "{:<17} {:<10} {:>13} {:>8} {:>16}  {}", "method", "steps", "viable", "", "error mean (sd)", "false positives")?;
-    for r in rows {
-        writeln!(
-            out,
-            "{:<17} {:<10} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})   {}",
-            r.method.name(),
-            r.steps,
-            r.all.viable,
-            r.all.total,
-            100.0 * r.all.viable_fraction(),
-            r.all.error_mean,
-            r.all.error_sd,
-            r.false_positive_rate.map(|f| format!("{:.0} %", 100.0 * f)).unwrap_or_else(|| "-".into())
-        )?;
-    }
-    Ok(out)
-}
-
-/// The baseline lines printed beside Table I: narration-only (and GrammarViz alone when run).
-pub fn baseline_text(rows: &[VariantRow]) -> Result<String, std::fmt::Error> {
-    let mut out = String::new();
-    for r in rows.iter().filter(|r| matches!(r.method, Method::NarrationOnly | Method::GrammarVizAlone)) {
-        writeln!(
-            out,
-            "baseline {:<17} {:>4} / {:<4} {:>6.1} %   {:.3} ({:.3}){}",
-            r.method.name(),
-            r.all.viable,
-            r.all.total,
-            100.0 * r.all.viable_fraction(),
-            r.all.error_mean,
-            r.all.error_sd,
-            r.false_positive_rate.map(|f| format!("   {:.0} % of its motif occurrences false positives", 100.0 * f)).unwrap_or_default()
-        )?;
-    }
-    Ok(out)
-}
-
 /// Runs `slhap identify`.
 pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
     let mut config = if a.as_published { IdentifyConfig::seed() } else { IdentifyConfig::default() };
@@ -155,7 +89,11 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
         Some(other) => return Err(UsageError(format!("--intervals `{other}`: expected common-runs or grammarviz")).into()),
     }
     let variants: Vec<Variant> = if a.compare_variants { Variant::ALL.to_vec() } else { vec![parse_variant(&a.variant)?] };
-    let (results, wall, demo_seconds) = identify_paths(&a.paths, &config, &variants, a.compare_variants)?;
+    let users = slhap_recorder::load_users_at(&a.paths)?;
+    let demo_seconds: f64 = users.iter().flat_map(|u| u.demos.iter()).map(|d| d.duration()).sum();
+    let t = std::time::Instant::now();
+    let results = identify_users(&users, &config, &variants, a.compare_variants)?;
+    let wall = t.elapsed().as_secs_f64();
     let unreconciled: Vec<&slhap_learning::identify::Unreconciled> = results.iter().flat_map(|r| &r.unreconciled).collect();
     let methods: Vec<String> = results
         .iter()
@@ -166,7 +104,7 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
         })
         .collect();
     if a.compare_variants {
-        let rows = variant_table(&crate::identification::all_evaluations(&results));
+        let rows = variant_table(&all_evaluations(&results));
         if a.json {
             println!(
                 "{}",
@@ -227,7 +165,7 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
 /// Prints the supplemental demonstration queries (seed 001 sec. V) for the
 /// first user's main plans: primitives whose occurrences all share their
 /// neighbours, and short plans that give them new contexts.
-fn print_queries(results: &[crate::identification::UserResult]) {
+fn print_queries(results: &[UserResult]) {
     let Some(first) = results.first() else { return };
     let plans: Vec<Vec<String>> = first.plans.iter().filter(|p| p.len() > 2).cloned().collect();
     if plans.is_empty() {

@@ -3,10 +3,12 @@
 //! the ones the defaults were chosen on; see learning/README.md).
 
 use crate::UsageError;
-use crate::commands::generate::NoiseArgs;
-use crate::identification::{all_evaluations, identify_paths};
+use crate::args::NoiseArgs;
+use crate::text::identification::variant_rows_text;
 use clap::Args;
-use slhap_learning::identify::{IdentifyConfig, Method, Variant, VariantRow, variant_table};
+use slhap_learning::identify::{
+    IdentifyConfig, Method, Variant, VariantRow, all_evaluations, demonstrate_default, identify_users, variant_table,
+};
 use slhap_sim::demonstration::DemoConfig;
 
 /// Arguments of `slhap identify-seeds`.
@@ -52,12 +54,10 @@ pub fn run(a: IdentifySeedsArgs) -> anyhow::Result<()> {
     let mut tables = Vec::new();
     let mut pooled = Vec::new();
     for &seed in &a.seeds {
-        let dir = std::env::temp_dir().join(format!("slhap-seeds-{}-{seed}", std::process::id()));
-        crate::dataset::generate_default(a.users, seed, &config, &dir, !a.json)?;
-        let read = identify_paths(std::slice::from_ref(&dir), &IdentifyConfig::default(), &Variant::ALL, true);
-        // Best effort: a leftover temporary folder does no harm.
-        let _ = std::fs::remove_dir_all(&dir);
-        let (results, _, _) = read?;
+        let bar = crate::progress::Bar::new(!a.json);
+        let users = demonstrate_default(a.users, seed, &config, &|p| bar.report(p))?;
+        drop(bar);
+        let results = identify_users(&users, &IdentifyConfig::default(), &Variant::ALL, true)?;
         let evals = all_evaluations(&results);
         tables.push(SeedTable { seed, rows: variant_table(&evals), unreconciled: results.iter().map(|r| r.unreconciled.len()).sum() });
         pooled.extend(evals);
@@ -74,10 +74,10 @@ pub fn run(a: IdentifySeedsArgs) -> anyhow::Result<()> {
             t.seed,
             if t.unreconciled > 0 { format!(" ({} narrations left out)", t.unreconciled) } else { String::new() }
         );
-        print!("{}", crate::commands::identify::variant_rows_text(&t.rows)?);
+        print!("{}", variant_rows_text(&t.rows)?);
     }
     println!("\npooled");
-    print!("{}", crate::commands::identify::variant_rows_text(&pooled)?);
+    print!("{}", variant_rows_text(&pooled)?);
     let e = Method::Variant(Variant::AbcdeDensity);
     println!("\n{:<6} {:>15} {:>8} {:>15} {:>8} {:>7}", "seed", "abcde viable", "error", "narr.-only", "error", "ratio");
     let mut lines: Vec<(String, &[VariantRow])> = tables.iter().map(|t| (t.seed.to_string(), &t.rows[..])).collect();

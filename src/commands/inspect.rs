@@ -3,8 +3,6 @@
 //! file is recovered and what was lost is reported.
 
 use clap::Args;
-use slhap_recorder::read::{Recording, read_recording};
-use slhap_recorder::recover::recover_file;
 use std::path::PathBuf;
 
 /// Arguments of `slhap inspect`.
@@ -17,28 +15,9 @@ pub struct InspectArgs {
     json: bool,
 }
 
-/// Reads a recording; a damaged file is recovered and the loss described.
-pub fn load(file: &std::path::Path) -> anyhow::Result<(Recording, Option<String>)> {
-    match read_recording(file) {
-        Ok(r) => Ok((r, None)),
-        Err(first) => {
-            let rec = recover_file(file).map_err(|e| anyhow::anyhow!("{first}; recovery also failed: {e}"))?;
-            let r = rec.to_recording().map_err(|e| anyhow::anyhow!("{first}; recovered chunks are not a recording: {e}"))?;
-            let rep = &rec.report;
-            Ok((
-                r,
-                Some(format!(
-                    "{first}; recovered {} messages from {} complete chunks, {} bytes lost",
-                    rep.recovered_messages, rep.complete_chunks, rep.lost_bytes
-                )),
-            ))
-        }
-    }
-}
-
 /// Runs `slhap inspect`.
 pub fn run(a: InspectArgs) -> anyhow::Result<()> {
-    let (rec, note) = load(&a.file)?;
+    let (rec, note) = crate::args::load_recording(&a.file)?;
     let d = &rec.demonstration;
     if a.json {
         let transcript: Vec<_> = d

@@ -51,7 +51,7 @@ pub enum PlotCommand {
     /// series, staircase and the learned boxes (Fig. 8 of seed 000).
     Tsr {
         #[command(flatten)]
-        cases: crate::commands::tsr::CaseArgs,
+        cases: crate::args::CaseArgs,
         /// The primitive: Screw, Unscrew, Hang or Unhang.
         #[arg(long)]
         primitive: String,
@@ -70,7 +70,7 @@ pub enum PlotCommand {
         #[arg(long)]
         grid: Option<PathBuf>,
         #[command(flatten)]
-        experiments: crate::commands::recommend::ExperimentArgs,
+        experiments: crate::args::ExperimentArgs,
     },
     /// Viability and boundary error of ABCDE-density, beside the
     /// narration-only baseline, against one kind of recording imperfection
@@ -104,18 +104,17 @@ pub enum PlotCommand {
 pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
     match cmd {
         PlotCommand::Signal { file, reference, out } => {
-            let (rec, _) = crate::commands::inspect::load(&file)?;
+            let (rec, _) = crate::args::load_recording(&file)?;
             crate::plots::signal::draw(&rec.demonstration, &reference, &out)
                 .map_err(|e| crate::UsageError(format!("{}: {e}", file.display())))?;
             println!("wrote {}", out.display());
             Ok(())
         }
         PlotCommand::Motifs { paths, primitive, user, variant, out } => {
-            let variant = crate::commands::identify::parse_variant(&variant)?;
+            let variant = crate::args::parse_variant(&variant)?;
             let p = slhap_sim::task::Primitive::parse(&primitive)
                 .ok_or_else(|| crate::UsageError(format!("--primitive `{primitive}`: not a primitive of the domain")))?;
-            let files = crate::identification::mcap_files(&paths)?;
-            let mut users = crate::identification::load_users(&files)?;
+            let mut users = slhap_recorder::load_users_at(&paths)?;
             if let Some(u) = &user {
                 users.retain(|x| &x.user == u);
                 if users.is_empty() {
@@ -124,7 +123,7 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
             }
             users.truncate(1);
             let results =
-                crate::identification::identify_users(&users, &slhap_learning::identify::IdentifyConfig::default(), &[variant], false)?;
+                slhap_learning::identify::identify_users(&users, &slhap_learning::identify::IdentifyConfig::default(), &[variant], false)?;
             let r = &results[0];
             let (id, _) = &r.results[0];
             let pr = id.primitive(p.name()).ok_or_else(|| crate::UsageError(format!("{} never narrates {}", r.user, p.name())))?;
@@ -135,34 +134,31 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
             Ok(())
         }
         PlotCommand::Variants { paths, out } => {
-            let tmp;
-            let paths = if paths.is_empty() {
-                tmp = std::env::temp_dir().join(format!("slhap-variants-{}", std::process::id()));
-                crate::dataset::generate_default(9, 1, &slhap_sim::demonstration::DemoConfig::default(), &tmp, true)?;
-                vec![tmp.clone()]
+            use slhap_learning::identify::{IdentifyConfig, Variant, all_evaluations, demonstrate_default, identify_users, variant_table};
+            let users = if paths.is_empty() {
+                let bar = crate::progress::Bar::new(true);
+                demonstrate_default(9, 1, &slhap_sim::demonstration::DemoConfig::default(), &|p| bar.report(p))?
             } else {
-                paths
+                slhap_recorder::load_users_at(&paths)?
             };
-            let variants = slhap_learning::identify::Variant::ALL;
-            let (results, _, _) =
-                crate::identification::identify_paths(&paths, &slhap_learning::identify::IdentifyConfig::default(), &variants, true)?;
-            let rows = slhap_learning::identify::variant_table(&crate::identification::all_evaluations(&results));
+            let results = identify_users(&users, &IdentifyConfig::default(), &Variant::ALL, true)?;
+            let rows = variant_table(&all_evaluations(&results));
             crate::plots::identification::radar(&rows, &out)?;
             println!("wrote {}", out.display());
             Ok(())
         }
         PlotCommand::Tsr { cases, primitive, out } => {
-            let p = crate::commands::tsr::parse_primitive(&primitive)?;
+            let p = crate::args::parse_primitive(&primitive)?;
             let case = cases.cases(&[p])?.remove(0);
-            let l = crate::primitive_tsr::learn(&case, &slhap_learning::tsr::LearnParams::default())?;
+            let l = slhap_execute::skill::learn(&case, &slhap_learning::tsr::LearnParams::default())?;
             let title = format!("{}: TSRs learned from {}", case.call, case.source);
             crate::plots::tsr::draw(&l.tsr, &case.trajectory, &title, &out)?;
             println!("wrote {}", out.display());
             Ok(())
         }
-        PlotCommand::Relevance { out, grid, experiments } => crate::commands::recommend::run_plot(&out, grid.as_deref(), &experiments),
+        PlotCommand::Relevance { out, grid, experiments } => relevance(&out, grid.as_deref(), &experiments),
         PlotCommand::Noise { kind, levels, users, seed, out } => {
-            use crate::identification::NoiseKind;
+            use slhap_sim::demonstration::NoiseKind;
             let kinds: Vec<NoiseKind> = match kind.as_str() {
                 "all" => NoiseKind::ALL.to_vec(),
                 k => vec![NoiseKind::parse(k).ok_or_else(|| {
@@ -175,9 +171,10 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
             let mut points = Vec::new();
             for k in kinds {
                 let levels = levels.clone().unwrap_or_else(|| k.default_levels().to_vec());
-                points.extend(crate::identification::noise_sweep(k, &levels, users, seed)?);
+                let bar = crate::progress::Bar::new(true);
+                points.extend(slhap_learning::identify::noise_sweep(k, &levels, users, seed, &|p| bar.report(p))?);
             }
-            print!("{}", noise_text(&points)?);
+            print!("{}", crate::text::identification::noise_text(&points)?);
             crate::plots::identification::noise_curve(&points, &out)?;
             println!("wrote {}", out.display());
             Ok(())
@@ -185,23 +182,25 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
     }
 }
 
-/// One line per noise level: ABCDE-density beside the narration-only baseline.
-pub fn noise_text(points: &[crate::plots::identification::NoisePoint]) -> Result<String, std::fmt::Error> {
-    use std::fmt::Write as _;
-    let mut out = String::new();
-    for p in points {
-        writeln!(
-            out,
-            "{:<13} {:>8} ({}): abcde-density {:>5.1} % viable, error {:.3}; narration-only {:>5.1} %, {:.3}{}",
-            p.kind.name(),
-            p.level,
-            p.kind.unit(),
-            100.0 * p.viable,
-            p.error,
-            100.0 * p.narration_only_viable,
-            p.narration_only_error,
-            if p.unreconciled > 0 { format!("; {} narrations left out", p.unreconciled) } else { String::new() }
-        )?;
+/// `slhap plot relevance`: runs the experiments and draws the nDCG bars (and the grid).
+fn relevance(out: &std::path::Path, grid: Option<&std::path::Path>, experiments: &crate::args::ExperimentArgs) -> anyhow::Result<()> {
+    use slhap_learning::relevance::Measure;
+    let spec = experiments.spec()?;
+    let outcomes = crate::plots::relevance::draw_experiment_plots(out, grid, &spec, true)?;
+    println!("wrote {}", out.display());
+    if let Some(g) = grid {
+        println!("wrote {}", g.display());
     }
-    Ok(out)
+    for o in &outcomes {
+        let n3: Vec<String> =
+            spec.counts.iter().filter_map(|&n| o.row(n, Measure::Entropy)).map(|r| format!("{:.2}", r.mean_ndcg_at_3)).collect();
+        println!(
+            "  {:<14} nDCG@3 (entropy) for {}..{} demos: {}",
+            o.experiment,
+            spec.counts[0],
+            spec.counts[spec.counts.len() - 1],
+            n3.join(" ")
+        );
+    }
+    Ok(())
 }

@@ -1,7 +1,8 @@
 //! `slhap report --out DIR`: the pipeline's report as an HTML page, with
 //! every figure of the earlier commands and links to the recordings.
 
-use crate::commands::pipeline::{Outcome, PipelineArgs};
+use crate::args::PipelineArgs;
+use crate::pipeline::Outcome;
 use clap::Args;
 use std::fmt::Write as _;
 
@@ -16,12 +17,12 @@ pub struct ReportArgs {
 /// Runs `slhap report`.
 pub fn run(a: ReportArgs) -> anyhow::Result<()> {
     let a = a.pipeline;
-    let outcome = crate::commands::pipeline::execute(&a, true)?;
+    let outcome = crate::pipeline::run_pipeline(&a, true)?;
     let page = a.out.join("index.html");
     std::fs::write(&page, html(&outcome)?).map_err(|e| anyhow::anyhow!("{}: {e}", page.display()))?;
     let json = a.out.join("report.json");
     std::fs::write(&json, serde_json::to_string_pretty(&outcome.json)?).map_err(|e| anyhow::anyhow!("{}: {e}", json.display()))?;
-    if a.json {
+    if a.common.json {
         println!("{}", serde_json::to_string_pretty(&outcome.json)?);
     } else {
         println!();

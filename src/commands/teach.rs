@@ -28,7 +28,7 @@ pub struct TeachArgs {
 pub fn run(a: TeachArgs) -> anyhow::Result<()> {
     let scene = crate::scene_arg::load_scene(a.scene.as_deref())?;
     let catalog = ObjectCatalog::from_scene(&scene);
-    let state = super::htn::scene_state(&scene, &catalog)?;
+    let state = slhap_learning::hierarchy::scene_state(&scene, &catalog).with_context(|| format!("scene `{}`", scene.name))?;
     let mut dialogue = Dialogue::new(catalog, state, !a.no_suggestions);
     let mut editor = DefaultEditor::new().context("cannot open the terminal for line editing")?;
     println!("Teaching the robot in scene `{}` ({}).", scene.name, if a.no_suggestions { "no suggestions" } else { "with suggestions" });

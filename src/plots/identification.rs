@@ -3,7 +3,7 @@
 //! against motion-capture noise.
 
 use plotters::prelude::*;
-use slhap_learning::identify::VariantRow;
+use slhap_learning::identify::{NoisePoint, VariantRow};
 use std::path::Path;
 
 const COLORS: [RGBColor; 6] = [
@@ -61,29 +61,10 @@ pub fn radar(rows: &[VariantRow], out: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// One noise level's result.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct NoisePoint {
-    /// What was varied.
-    pub kind: crate::identification::NoiseKind,
-    /// Its level (in the kind's unit).
-    pub level: f64,
-    /// ABCDE-density's viable fraction (0–1).
-    pub viable: f64,
-    /// ABCDE-density's mean boundary error.
-    pub error: f64,
-    /// The narration-only baseline's viable fraction on the same data.
-    pub narration_only_viable: f64,
-    /// The narration-only baseline's mean boundary error.
-    pub narration_only_error: f64,
-    /// Narrations left out as unreconciled with the plan.
-    pub unreconciled: usize,
-}
-
 /// Viability and boundary error against each swept kind of noise, one panel per kind, with the
 /// narration-only baseline dashed.
 pub fn noise_curve(points: &[NoisePoint], out: &Path) -> anyhow::Result<()> {
-    let mut kinds: Vec<crate::identification::NoiseKind> = Vec::new();
+    let mut kinds: Vec<slhap_sim::demonstration::NoiseKind> = Vec::new();
     for p in points {
         if !kinds.contains(&p.kind) {
             kinds.push(p.kind);

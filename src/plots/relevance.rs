@@ -2,9 +2,11 @@
 //! demonstration count (Figs. 22–23), and the grid of selected templates per demonstration
 //! count and measure, coloured by how often the expected template won (Figs. 16–21).
 
-use crate::commands::recommend::{ExperimentOutcome, template_number};
+use crate::text::relevance::template_number;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use slhap_execute::experiments::{ExperimentOutcome, ExperimentsSpec, run_experiments};
+use slhap_learning::relevance::RelevanceConfig;
 use slhap_learning::relevance::{KnowledgeBase, Measure};
 use std::collections::BTreeSet;
 use std::path::Path;
@@ -157,4 +159,23 @@ pub fn winner_grid(outcomes: &[ExperimentOutcome], kb: &KnowledgeBase, out: &Pat
     }
     root.present()?;
     Ok(())
+}
+
+/// Runs the four move experiments of `spec` and draws their nDCG bars to `bars` (and the grid of
+/// selected templates to `grid`).
+pub fn draw_experiment_plots(
+    bars: &Path,
+    grid: Option<&Path>,
+    spec: &ExperimentsSpec,
+    progress: bool,
+) -> anyhow::Result<Vec<ExperimentOutcome>> {
+    let (kb, labels) = crate::args::load_kb_and_labels(None, None)?;
+    let bar = crate::progress::Bar::new(progress);
+    let (outcomes, _) = run_experiments(&kb, &labels, &RelevanceConfig::default(), spec, &|p| bar.report(p))?;
+    drop(bar);
+    ndcg_bars(&outcomes, Measure::Entropy, bars)?;
+    if let Some(g) = grid {
+        winner_grid(&outcomes, &kb, g)?;
+    }
+    Ok(outcomes)
 }

@@ -14,6 +14,7 @@ pub mod htn;
 pub mod layout;
 pub mod learner;
 pub mod narrated;
+pub mod recording;
 pub mod significance;
 pub mod state;
 pub mod study;
@@ -29,6 +30,7 @@ pub use htn::{Arg, Body, Htn, HtnError, Param, Subtask, TaskDef, TaskNode, TaskR
 pub use layout::{LayoutBox, LayoutStyle, TreeLayout, layout};
 pub use learner::{Answer, LearnError, Learner, LearnerStats, Question, Turn};
 pub use narrated::{Exchange, NarratedSession, group_name, learn_from_narration};
+pub use recording::{RecordingError, learn_narrated, narrated_calls, scene_state};
 pub use state::{GoalConfig, Location, SceneState, StateError};
 pub use study::{Condition, Hypothesis, HypothesisTest, StudyConfig, StudyError, StudyResult, TeacherRecord, run_study};
 pub use teacher::{TeacherPopulation, TeacherStyle, achieves_goal, teach};

@@ -49,6 +49,14 @@ pub enum IdentifyError {
         /// What is wrong, naming the utterance and its time.
         problem: String,
     },
+    /// One user's recordings cannot be identified (none, or a scene that does not load).
+    #[error("user {user}: {problem}")]
+    User {
+        /// The user.
+        user: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// Ground truth handed to the evaluation does not fit the identification.
     #[error("ground truth {field}: expected {expected}")]
     Truth {

@@ -9,7 +9,7 @@
 //! occurrence is picked by DTW (`dtw`, `trajectory`: step E). `pipeline` runs the four variants
 //! of seed 001 Table II, `evaluate` scores them against ground truth, `contexts` proposes
 //! supplemental demonstrations (sec. V), `baseline` the narration-only and GrammarViz-alone rows
-//! Table II is read against.
+//! Table II is read against; `users` runs it all per user over a dataset.
 //!
 //! Entry points: [`identify`], [`identify_variants`], [`identify_batch`] (the benchmark),
 //! [`evaluate()`](evaluate::evaluate), [`table`], [`variant_table`], [`propose_queries`].
@@ -22,6 +22,7 @@ pub mod dtw;
 pub mod error;
 pub mod evaluate;
 pub mod narrated;
+pub mod noise;
 pub mod numerosity;
 pub mod paa;
 pub mod pipeline;
@@ -32,6 +33,7 @@ pub mod selection;
 pub mod sequitur;
 pub mod sweep;
 pub mod trajectory;
+pub mod users;
 pub mod znorm;
 
 #[cfg(test)]
@@ -46,10 +48,12 @@ pub use evaluate::{
     evaluate_picks, table, variant_table,
 };
 pub use narrated::{Disagreement, NarratedInput, NarratedOccurrence, Unreconciled, align_with_plan, narrated_input, truth_of};
+pub use noise::{NoisePoint, demonstrate_default, noise_sweep};
 pub use numerosity::NumerosityReduction;
 pub use pipeline::{
     Identification, IdentifyConfig, PrimitiveResult, SelectedTrajectory, Variant, identify, identify_batch, identify_variants,
 };
 pub use ranking::Heuristic;
 pub use sweep::SweepConfig;
+pub use users::{UserResult, all_evaluations, evaluations, identify_user, identify_users};
 pub use znorm::StdConvention;

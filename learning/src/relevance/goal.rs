@@ -392,9 +392,7 @@ mod tests {
         from_components(q).unwrap().euler_angles().2
     }
 
-    fn wrap(a: f64) -> f64 {
-        (a + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI
-    }
+    use slhap_sim::angle::wrap_angle as wrap;
 
     #[test]
     fn predicted_goals_are_the_taught_ones_and_a_perfect_controller_meets_them() {

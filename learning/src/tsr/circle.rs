@@ -8,8 +8,8 @@ pub const FULL_CIRCLE: f64 = TAU - 1e-12;
 
 /// Wraps an angle into (-pi, pi].
 pub fn wrap_pi(a: f64) -> f64 {
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    // rem_euclid gives [0, 2pi), so w is in [-pi, pi); map -pi to pi.
+    let w = slhap_sim::angle::wrap_angle(a);
+    // wrap_angle gives [-pi, pi); map -pi to pi.
     if w <= -PI { w + TAU } else { w }
 }
 

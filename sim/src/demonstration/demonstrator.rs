@@ -25,9 +25,10 @@ use super::mocap::Mocap;
 use super::narrator::{Timing, narrate};
 use super::path::{HandPath, Route};
 use super::record::*;
-use super::user::{UserStyle, mix};
+use super::user::UserStyle;
 use crate::robot::min_jerk;
 use crate::scene::{ObjectId, ObjectKind, Scene, ShapeSpec};
+use crate::seed::derive;
 use crate::task::{Plan, PlanError, Primitive, PrimitiveCall, SymbolicState};
 use crate::world::{GraspCompliance, WorldConfig};
 use crate::{SimError, World};
@@ -330,8 +331,8 @@ pub fn demonstrate(
         scene,
         user,
         config,
-        motion: ChaCha8Rng::seed_from_u64(mix(seed, 0x4d4f_5449_4f4e)),
-        mocap: Mocap::new(config.noise, ChaCha8Rng::seed_from_u64(mix(seed, 0x4e4f_4953_45)), tracked.len()),
+        motion: ChaCha8Rng::seed_from_u64(derive(seed, 0x4d4f_5449_4f4e)),
+        mocap: Mocap::new(config.noise, ChaCha8Rng::seed_from_u64(derive(seed, 0x4e4f_4953_45)), tracked.len()),
         tracker: TrackerCounts::default(),
         tracked,
         frames: Vec::new(),
@@ -393,7 +394,7 @@ pub fn demonstrate(
     }
     // The narration, now that the motion is known (its own random stream).
     let calls: Vec<PrimitiveCall> = spans.iter().map(|s| s.call.clone()).collect();
-    let mut speech = ChaCha8Rng::seed_from_u64(mix(seed, 0x5350_4545_4348));
+    let mut speech = ChaCha8Rng::seed_from_u64(derive(seed, 0x5350_4545_4348));
     let (narration, said) = narrate(&calls, &timings, user, &config.noise, &scene.names_and_kinds(), &mut speech);
     for (span, truth) in spans.iter_mut().zip(said) {
         span.narration = truth;

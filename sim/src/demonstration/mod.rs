@@ -6,6 +6,7 @@ mod demonstrator;
 mod mocap;
 mod moves;
 mod narrator;
+mod noise_kind;
 mod path;
 mod record;
 mod user;
@@ -16,9 +17,10 @@ pub use demonstrator::{DemoConfig, DemoError, demonstrate};
 pub use moves::{
     ARM_GOAL, BASE_FROM_OBJECT, BASE_GOAL, MoveExperiment, OBJECT_1, OBJECT_2, TIP_ABOVE_OBJECT, demonstrate_moves, feature_snapshot,
 };
+pub use noise_kind::{LevelError, NoiseKind};
 pub use record::{
     DemoMeta, Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, NarrationTruth, NoiseParams, OCCLUSION_SECONDS, OUTLIER_JUMP,
-    PrimitiveSpan, RecordKind, SnapshotPhase, Utterance, VisualKind, VisualShape,
+    PrimitiveSpan, RecordKind, SnapshotPhase, UserRecordings, Utterance, VisualKind, VisualShape,
 };
-pub use user::UserStyle;
+pub use user::{UserStyle, demo_seed, user_name};
 pub use visuals::scene_visuals;

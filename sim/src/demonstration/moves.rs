@@ -8,9 +8,9 @@
 //! link, object and platform, and `arm_joint_1..5`.
 
 use super::record::*;
-use super::user::mix;
 use crate::robot::{BasePose, IkOptions, IkTarget, Orientation, solve_ik};
 use crate::scene::{ObjectId, ObjectKind, Scene, ShapeSpec};
+use crate::seed::derive;
 use crate::{SimError, World};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
@@ -120,7 +120,7 @@ fn path_clear(a: &BasePose, b: &BasePose, plats: &[(ObjectId, [f64; 2], [f64; 2]
     let n = 40;
     (0..=n).all(|k| {
         let t = k as f64 / n as f64;
-        let dyaw = (b.yaw - a.yaw + PI).rem_euclid(TAU) - PI;
+        let dyaw = crate::angle::wrap_angle(b.yaw - a.yaw);
         footprint_clear(&BasePose::new(a.x + (b.x - a.x) * t, a.y + (b.y - a.y) * t, a.yaw + dyaw * t), plats)
     })
 }
@@ -186,8 +186,8 @@ pub fn demonstrate_moves(
     if plats.is_empty() {
         return Err(SimError::Invalid { what: "scene".into(), why: format!("`{}` has no platforms", scene.name) });
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(mix(seed, 0x4d4f_5645));
-    let mut noise_rng = ChaCha8Rng::seed_from_u64(mix(seed, 0x4e4f_4953));
+    let mut rng = ChaCha8Rng::seed_from_u64(derive(seed, 0x4d4f_5645));
+    let mut noise_rng = ChaCha8Rng::seed_from_u64(derive(seed, 0x4e4f_4953));
     let mut snapshots = Vec::with_capacity(2 * count);
     let mut frames = Vec::new();
     let mut joint_states = Vec::new();

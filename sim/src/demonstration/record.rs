@@ -323,6 +323,14 @@ impl Demonstration {
         }
     }
 
+    /// The scene the recording carries (its attached scene file and URDF); `label` names the
+    /// recording in errors.
+    pub fn attached_scene(&self, label: &str) -> Result<crate::Scene, crate::scene::SceneError> {
+        let (name, text) = &self.scene_file;
+        let files: Vec<(String, String)> = self.urdf_file.iter().cloned().collect();
+        crate::Scene::from_memory(text, &format!("{label} (attached {name})"), &files)
+    }
+
     /// The recorded track of frame `name`: (time, pose) where present.
     pub fn track(&self, name: &str) -> Vec<(f64, Isometry3<f64>)> {
         let Some(i) = self.frame_index(name) else {
@@ -330,4 +338,15 @@ impl Demonstration {
         };
         self.frames.iter().filter_map(|f| f.poses.get(i).copied().flatten().map(|p| (f.time, p))).collect()
     }
+}
+
+/// One user's recordings: identification runs for each user independently (seed 001).
+#[derive(Debug, Clone)]
+pub struct UserRecordings {
+    /// The user's name as recorded.
+    pub user: String,
+    /// Their demonstrations, in plan order (main1, main2, nut, tire, others).
+    pub demos: Vec<Demonstration>,
+    /// The files, for error messages.
+    pub labels: Vec<String>,
 }

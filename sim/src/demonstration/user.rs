@@ -53,18 +53,10 @@ pub struct UserStyle {
     pub approach_offset: f64,
 }
 
-/// Mixes a seed and a user index into a stream seed (SplitMix64).
-pub(crate) fn mix(seed: u64, salt: u64) -> u64 {
-    let mut z = seed ^ salt.wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^ (z >> 31)
-}
-
 impl UserStyle {
     /// The style of user `index` (0-based) of the population `seed`.
     pub fn draw(seed: u64, index: usize) -> UserStyle {
-        let mut rng = ChaCha8Rng::seed_from_u64(mix(seed, 0x5553_4552 + index as u64));
+        let mut rng = ChaCha8Rng::seed_from_u64(crate::seed::derive(seed, 0x5553_4552 + index as u64));
         // Lognormal(0, 0.2): 95 % of people within ×0.67–×1.48 of the mean.
         let tempo: f64 = LogNormal::new(0.0f64, 0.2).map(|d| d.sample(&mut rng)).unwrap_or(1.0);
         let tempo = tempo.clamp(0.6, 1.7);
@@ -131,4 +123,14 @@ impl UserStyle {
         }
         0
     }
+}
+
+/// The seed of one demonstration of a dataset: the dataset seed, the plan and the 0-based user.
+pub fn demo_seed(seed: u64, plan: &str, user: usize) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ crate::seed::label(plan) ^ ((user as u64 + 1) << 40)
+}
+
+/// The name of the 0-based user `index` of a dataset (`user 1`, ...).
+pub fn user_name(index: usize) -> String {
+    format!("user {}", index + 1)
 }

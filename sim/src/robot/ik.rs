@@ -196,9 +196,7 @@ fn descend_weighted(model: &YoubotModel, t: &IkTarget, start: [f64; 8], seed_cfg
     IkSolution { base, arm, position_error: perr, orientation_error: oerr }
 }
 
-fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
-}
+use crate::angle::wrap_angle as wrap;
 
 /// Solves for a base pose and arm configuration that put the fingertip at
 /// `target`, starting from (`base`, `arm`). Deterministic for a given

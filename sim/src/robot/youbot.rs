@@ -314,7 +314,7 @@ impl Youbot {
     pub fn move_base_to(&mut self, target: &BasePose, duration: f64) {
         let from = self.base_ref;
         // Turn the short way.
-        let dyaw = (target.yaw - from[2] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+        let dyaw = crate::angle::wrap_angle(target.yaw - from[2]);
         let to = [target.x, target.y, from[2] + dyaw];
         self.base_mode = BaseMode::Path(MinJerk::new(from, to, self.time, duration.max(1e-3)));
     }

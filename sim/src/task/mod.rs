@@ -5,7 +5,7 @@ mod plan;
 mod primitive;
 mod state;
 
-pub use plan::{Placement, Plan, PlanError};
+pub use plan::{DEFAULT_PLANS, Placement, Plan, PlanError};
 pub use primitive::{Primitive, PrimitiveCall};
 pub use state::{Place, PreconditionError, SymbolicState};
 mod narration;

@@ -285,3 +285,6 @@ fn rotate4() -> Plan {
     }
     Plan { name: "rotate4".into(), scene: Some("car_four_hubs".into()), steps, initial: Vec::new() }
 }
+
+/// The plans of the default dataset, in the order a user's recordings are sorted (seed 001 sec. VI).
+pub const DEFAULT_PLANS: [&str; 4] = ["main1", "main2", "nut", "tire"];

@@ -3,9 +3,11 @@
 //! it, with the TSRs learned once from identified demonstrations; the primitive sequence that
 //! whole tasks (see [`super::command`]) run in.
 
-use super::primitives::Execution;
-use super::verdict::PrimitiveResult;
-use crate::primitive_tsr::{self as pt, Case, Perturbation};
+use crate::error::{ExecuteError, Result};
+use crate::feasibility::{Perturbation, perturbed_world};
+use crate::primitives::Execution;
+use crate::skill::{Case, Learned, learn};
+use crate::verdict::PrimitiveResult;
 use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -37,12 +39,13 @@ pub struct Skill {
 }
 
 /// Learns the skills of `cases` (TSR primitives only).
-pub fn learn_skills(cases: &[Case]) -> anyhow::Result<Vec<Skill>> {
-    Ok(skills_of(cases, &crate::commands::tsr::learn_cases(cases)?))
+pub fn learn_skills(cases: &[Case]) -> Result<Vec<Skill>> {
+    let learned = cases.iter().map(|c| learn(c, &slhap_learning::tsr::LearnParams::default())).collect::<Result<Vec<_>>>()?;
+    Ok(skills_of(cases, &learned))
 }
 
 /// The skills of `cases` from their `learned` TSR chains (in the same order).
-pub fn skills_of(cases: &[Case], learned: &[pt::Learned]) -> Vec<Skill> {
+pub fn skills_of(cases: &[Case], learned: &[Learned]) -> Vec<Skill> {
     cases
         .iter()
         .zip(learned)
@@ -98,9 +101,9 @@ pub struct Sequence<'a> {
 
 impl<'a> Sequence<'a> {
     /// Starts in `world` with `skills` and planner seed `seed`.
-    pub fn new(world: World, skills: &'a [Skill], seed: u64) -> anyhow::Result<Sequence<'a>> {
+    pub fn new(world: World, skills: &'a [Skill], seed: u64) -> Result<Sequence<'a>> {
         let starts = (0..world.scene().objects.len()).map(|i| world.object_pose(ObjectId(i))).collect();
-        let exec = Execution::new(world, seed).map_err(|e| anyhow::anyhow!("{e}"))?;
+        let exec = Execution::new(world, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?;
         Ok(Sequence { exec, skills, starts, results: Vec::new(), skipped: Vec::new() })
     }
 
@@ -129,44 +132,37 @@ impl<'a> Sequence<'a> {
 
 /// Runs PickUpNut, Screw, Unscrew, PutDownNut with the nut and stud of the Screw among
 /// `skills` in `scene` perturbed by `p`; a primitive runs only if the one before succeeded.
-pub fn run_nut_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> anyhow::Result<SceneRun> {
+pub fn run_nut_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> Result<SceneRun> {
     run_episode(scene, skills, [Primitive::PickUpNut, Primitive::Screw, Primitive::Unscrew, Primitive::PutDownNut], index, p, seed)
 }
 
 /// Runs PickUpTire, Hang, Unhang, PutDownTire with the wheel and hub of the Hang among
 /// `skills` in `scene` perturbed by `p` (the Hang's hub moved and turned, a box beside it);
 /// a primitive runs only if the one before succeeded.
-pub fn run_tire_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> anyhow::Result<SceneRun> {
+pub fn run_tire_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> Result<SceneRun> {
     run_episode(scene, skills, [Primitive::PickUpTire, Primitive::Hang, Primitive::Unhang, Primitive::PutDownTire], index, p, seed)
 }
 
 /// `steps`: picks the object of the learned insertion (`steps[1]`) up from the table, inserts it
 /// onto that insertion's reference, takes it off again (`steps[2]`, learned too) and puts it
 /// down, in `scene` perturbed by `p` at the reference's hub.
-fn run_episode(
-    scene: &Scene,
-    skills: &[Skill],
-    steps: [Primitive; 4],
-    index: usize,
-    p: &Perturbation,
-    seed: u64,
-) -> anyhow::Result<SceneRun> {
+fn run_episode(scene: &Scene, skills: &[Skill], steps: [Primitive; 4], index: usize, p: &Perturbation, seed: u64) -> Result<SceneRun> {
     let t = std::time::Instant::now();
     let learned =
-        |p: Primitive| skills.iter().find(|s| s.call.primitive == p).ok_or_else(|| anyhow::anyhow!("no {} was learned", p.name()));
+        |p: Primitive| skills.iter().find(|s| s.call.primitive == p).ok_or_else(|| crate::invalid!("no {} was learned", p.name()));
     let (skill, insert) = (learned(steps[1])?, steps[1]);
     learned(steps[2])?;
     let (object, onto) = (skill.call.target.clone(), skill.call.reference.clone());
-    let onto_id = scene.id(&onto).ok_or_else(|| anyhow::anyhow!("the scene has no `{onto}` (the {} demonstration's)", insert.name()))?;
+    let onto_id = scene.id(&onto).ok_or_else(|| crate::invalid!("the scene has no `{onto}` (the {} demonstration's)", insert.name()))?;
     let table = scene
         .of_kind(ObjectKind::Table)
         .first()
         .map(|t| scene.get(*t).name.clone())
-        .ok_or_else(|| anyhow::anyhow!("the scene has no table to pick the {object} from"))?;
+        .ok_or_else(|| crate::invalid!("the scene has no table to pick the {object} from"))?;
     if scene.robot.is_none() {
-        anyhow::bail!("the scene has no robot");
+        crate::bail!("the scene has no robot");
     }
-    let mut seq = Sequence::new(pt::perturbed_world(scene, onto_id, p)?, skills, seed)?;
+    let mut seq = Sequence::new(perturbed_world(scene, onto_id, p)?, skills, seed)?;
     for (k, primitive) in steps.into_iter().enumerate() {
         let reference = if k == 1 || k == 2 { onto.clone() } else { table.clone() };
         seq.step(&PrimitiveCall { primitive, target: object.clone(), reference });

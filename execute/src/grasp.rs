@@ -10,8 +10,8 @@
 //! move). The fingers close with [`FINGER_FORCE`] and then stay on the object with
 //! [`HOLD_FORCE`], since a squeeze off the nut's centre twists it in the hold's springs.
 
-use super::execute::bot_mut;
-use super::verdict::{Failure, FailureClass};
+use crate::drive::bot_mut;
+use crate::verdict::{Failure, FailureClass};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use slhap_learning::tsr::circle::wrap_pi;
 use slhap_sim::{ObjectId, World};

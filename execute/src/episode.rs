@@ -3,6 +3,7 @@
 //! time), and what the robot says on `/narration` as each task and primitive starts, so a
 //! person can watch it in Foxglove.
 
+use crate::error::Result;
 use slhap_recorder::EpisodeWriter;
 use slhap_sim::World;
 use slhap_sim::demonstration::{DemoMeta, MocapFrame, NoiseParams, RecordKind, Utterance, VisualShape, scene_visuals};
@@ -24,7 +25,7 @@ pub struct ExecutionRecording {
 impl ExecutionRecording {
     /// Starts recording `world` (tracing it from now) to `path`; `plan` names what is executed,
     /// `calls` its primitives, `seed` the planner seed.
-    pub fn start(path: &Path, world: &mut World, plan: &str, calls: &[PrimitiveCall], seed: u64) -> anyhow::Result<ExecutionRecording> {
+    pub fn start(path: &Path, world: &mut World, plan: &str, calls: &[PrimitiveCall], seed: u64) -> Result<ExecutionRecording> {
         let every = (TRACE_PERIOD / world.dt()).round().max(1.0) as u64;
         let frame_names = world.trace_frame_names();
         let scene = world.scene().clone();
@@ -49,7 +50,7 @@ impl ExecutionRecording {
     }
 
     /// Writes the states traced since the last call.
-    pub fn flush(&mut self, world: &mut World) -> anyhow::Result<()> {
+    pub fn flush(&mut self, world: &mut World) -> Result<()> {
         for s in world.take_trace() {
             let frame = MocapFrame { time: s.time, poses: s.poses.into_iter().map(Some).collect() };
             self.writer.write_state(&frame, &s.joints)?;
@@ -60,7 +61,7 @@ impl ExecutionRecording {
 
     /// Writes what the robot says now; `call` is the primitive the line is about (for a task,
     /// its first primitive).
-    pub fn say(&mut self, world: &mut World, text: &str, call: &PrimitiveCall) -> anyhow::Result<()> {
+    pub fn say(&mut self, world: &mut World, text: &str, call: &PrimitiveCall) -> Result<()> {
         self.flush(world)?;
         self.writer.write_utterance(&Utterance {
             text: text.to_string(),
@@ -73,7 +74,7 @@ impl ExecutionRecording {
 
     /// Finishes the file (complete, or partial with `reason` when the execution stopped early);
     /// the number of states written.
-    pub fn finish(mut self, world: &mut World, partial: Option<&str>) -> anyhow::Result<usize> {
+    pub fn finish(mut self, world: &mut World, partial: Option<&str>) -> Result<usize> {
         self.flush(world)?;
         world.set_trace(None);
         match partial {

@@ -3,12 +3,13 @@
 //! Unhang along the object path that CBiRRT plans with the learned TSR chain in the live
 //! scene. Each returns the predicate's verdict after a settling time, or a classified failure.
 
-use super::collision::RobotChecker;
-use super::execute::{gripper, reference, set_opening, track_arm, transition};
-use super::grasp::{APPROACH, close_on, heading, knob_grasps, nut_grasps, raised};
-use super::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
-use super::verdict::{Failure, FailureClass, PrimitiveResult};
-use crate::primitive_tsr as pt;
+use crate::collision::RobotChecker;
+use crate::drive::{gripper, reference, set_opening, track_arm, transition};
+use crate::feasibility::{SceneFeasibility, feasibility};
+use crate::grasp::{APPROACH, close_on, heading, knob_grasps, nut_grasps, raised};
+use crate::planning::{ROTATION_WEIGHT, space_for, step_for};
+use crate::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
+use crate::verdict::{Failure, FailureClass, PrimitiveResult};
 use nalgebra::{Isometry3, Translation3, Vector3};
 use slhap_learning::plan::{BridgeParams, PlannerParams, Variant as PlanVariant, plan_variant};
 use slhap_learning::tsr::LearnedTsr;
@@ -70,7 +71,7 @@ struct Outcome {
 impl Execution {
     /// Starts executing in `world` with planner seed `seed`.
     pub fn new(mut world: World, seed: u64) -> Result<Execution, Failure> {
-        super::grasp::set_grip(&mut world)?;
+        crate::grasp::set_grip(&mut world)?;
         Ok(Execution { world, held: None, seed, calls: 0, planning: 0.0, placed_rest: None })
     }
 
@@ -320,12 +321,12 @@ impl Execution {
 
     /// Plans the object path of `learned` (mapped into this world) from its start to its goal
     /// with CBiRRT (pose and guiding TSRs) against `feas`, the live scene without the robot.
-    fn object_path(&mut self, feas: &pt::SceneFeasibility, learned: &LearnedTsr) -> Result<Vec<Isometry3<f64>>, Failure> {
+    fn object_path(&mut self, feas: &SceneFeasibility, learned: &LearnedTsr) -> Result<Vec<Isometry3<f64>>, Failure> {
         let t = std::time::Instant::now();
-        let space = pt::space_for(&learned.start, &learned.goal, pt::ROTATION_WEIGHT)
+        let space = space_for(&learned.start, &learned.goal, ROTATION_WEIGHT)
             .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
         let mut params = PlannerParams { max_iterations: OBJECT_ITERATIONS, ..PlannerParams::default() };
-        params.extend.step = pt::step_for(PlanVariant::PoseAndGuiding, &space);
+        params.extend.step = step_for(PlanVariant::PoseAndGuiding, &space);
         let deadline = std::time::Instant::now() + std::time::Duration::from_secs_f64(OBJECT_TIME_LIMIT);
         let stop = || std::time::Instant::now() >= deadline;
         let seed = self.next_seed();
@@ -343,7 +344,7 @@ impl Execution {
     /// there in the demonstration (`feas`: the moving object against this world): a nut screwed
     /// on where the demonstrated nut went onto a bare stud seats on the hung wheel, 1–30 mm
     /// higher.
-    fn seated_on(feas: &pt::SceneFeasibility, at: &Isometry3<f64>, learned: &LearnedTsr) -> Result<LearnedTsr, Failure> {
+    fn seated_on(feas: &SceneFeasibility, at: &Isometry3<f64>, learned: &LearnedTsr) -> Result<LearnedTsr, Failure> {
         use slhap_learning::tsr::feasibility::Feasibility as _;
         let raised = |dz: f64| at * Translation3::new(0.0, 0.0, dz);
         (0..=SEAT_STEPS)
@@ -422,8 +423,7 @@ impl Execution {
                 let inserting = matches!(call.primitive, Primitive::Screw | Primitive::Hang);
                 // One frozen scene for the object serves the seat search and the planner.
                 let t = std::time::Instant::now();
-                let feas =
-                    pt::feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
+                let feas = feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
                 self.planning += t.elapsed().as_secs_f64();
                 let at = self.world.object_pose(reference);
                 let l = if inserting { Self::seated_on(&feas, &at, learned)? } else { learned.transformed(&at) };

@@ -3,10 +3,10 @@
 //! one pose for the whole path; the base pose is the current one if it reaches, else the first
 //! collision-free candidate facing the path (nearest first) that reaches every pose.
 
-use super::collision::{Config, RobotChecker};
-use super::execute::{CARTESIAN_SPEED, CARTESIAN_TURN, TRACK_JOINT_SPEED};
-use super::verdict::{Failure, FailureClass};
-use crate::move_execution::FORWARD;
+use crate::collision::{Config, RobotChecker};
+use crate::drive::{CARTESIAN_SPEED, CARTESIAN_TURN, TRACK_JOINT_SPEED};
+use crate::moves::FORWARD;
+use crate::verdict::{Failure, FailureClass};
 use nalgebra::{Isometry3, Translation3};
 use slhap_learning::tsr::circle::wrap_pi;
 use slhap_sim::robot::{BasePose, CANDLE, IkOptions, IkTarget, Orientation, YoubotModel, solve_ik};

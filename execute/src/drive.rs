@@ -3,14 +3,15 @@
 //! tracked sample by sample with velocity feed-forward, and collision-checked transitions
 //! (RRT-Connect in the 8-D base + arm space when the straight move collides).
 
-use super::collision::{ClearanceKeeping, Config, RobotChecker};
-use super::verdict::{Failure, FailureClass};
-use crate::move_execution::wait_idle;
+use crate::collision::{ClearanceKeeping, Config, RobotChecker};
+use crate::verdict::{Failure, FailureClass};
 use nalgebra::DVector;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use slhap_learning::plan::{EuclideanSpace, PlanStatus, PlannerParams, Unconstrained, UniformSampler, plan_bidirectional};
 use slhap_sim::World;
+use slhap_sim::angle::wrap_angle;
+use slhap_sim::robot::BasePose;
 
 /// Mean joint speed of a joint-space move (rad/s): the minimum-jerk peak is 1.875× the mean,
 /// 1.5 rad/s, under the real π/2 limit.
@@ -183,4 +184,37 @@ pub fn set_opening(world: &mut World, opening: f64) -> Result<(), Failure> {
     }
     world.step_for(0.05);
     Ok(())
+}
+
+/// Longest a commanded motion may take (s of simulation).
+const MOTION_LIMIT: f64 = 30.0;
+
+/// Steps until the robot's paths end (at most `MOTION_LIMIT` s).
+pub fn wait_idle(world: &mut World) -> crate::Result<()> {
+    let limit = world.time() + MOTION_LIMIT;
+    while !world.youbot().is_some_and(|r| r.is_idle()) {
+        if world.time() > limit {
+            crate::bail!("the robot did not finish its motion within {MOTION_LIMIT} s");
+        }
+        world.step();
+    }
+    world.check_finite()?;
+    Ok(())
+}
+
+/// Drives the base to `target` at the demonstrations' pace (0.3 m/s, at least 1 s).
+pub fn drive_base(world: &mut World, target: &BasePose) -> crate::Result<()> {
+    let bot = world.youbot_mut().ok_or(slhap_sim::SimError::NoRobot)?;
+    let d = bot.state().base;
+    let dist = (target.x - d.x).hypot(target.y - d.y);
+    bot.move_base_to(target, (dist / 0.3).max(1.0) + 0.5 * wrap_angle(target.yaw - d.yaw).abs());
+    wait_idle(world)
+}
+
+/// Moves the arm to `q` at the demonstrations' pace (1 rad/s on the largest joint, at least 1 s).
+pub fn drive_arm(world: &mut World, q: &[f64; 5]) -> crate::Result<()> {
+    let bot = world.youbot_mut().ok_or(slhap_sim::SimError::NoRobot)?;
+    let d = (0..5).map(|i| (q[i] - bot.state().arm[i]).abs()).fold(0.0, f64::max);
+    bot.move_arm_to(q, d.max(1.0));
+    wait_idle(world)
 }

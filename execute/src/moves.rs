@@ -10,9 +10,10 @@
 //! tool-tip pose by IK with the base held (the base moves only when the arm alone cannot
 //! reach); the robot settles 0.5 s and the end snapshot is taken and checked.
 
-use crate::commands::recommend::{derive_seed, generate_pool};
-use anyhow::{Context, bail};
-use indicatif::ProgressBar;
+use crate::drive::{drive_arm, drive_base};
+use crate::error::{Context as _, Result};
+use crate::experiments::generate_pool;
+use crate::{ProgressFn, bail};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -27,8 +28,6 @@ use slhap_sim::{ObjectId, Scene, World};
 const SETTLE_START: f64 = 0.3;
 /// Seconds the robot settles after its paths end, before the end snapshot.
 const SETTLE_END: f64 = 0.5;
-/// Longest a commanded motion may take (s of simulation).
-const MOTION_LIMIT: f64 = 30.0;
 /// An IK seed posture with the arm reaching forward over the front of the base, tool down.
 pub const FORWARD: [f64; 5] = [2.95, 1.5, -1.4, 3.0, 2.95];
 /// Palm position error (m) below which the free-orientation IK iteration stops.
@@ -93,7 +92,7 @@ impl ExecutionReport {
 ///
 /// The start states are the start snapshots of `count` fresh demonstrations of `e` generated
 /// with `seed` (so they are drawn exactly as the taught ones were, and none was taught).
-/// Trials run in parallel; results are in start-state order. `bar` is advanced once per trial.
+/// Trials run in parallel; results are in start-state order. `progress` hears of each trial.
 #[allow(clippy::too_many_arguments)]
 pub fn execute_experiment(
     scene: &Scene,
@@ -105,15 +104,17 @@ pub fn execute_experiment(
     count: usize,
     seed: u64,
     noise: &NoiseParams,
-    bar: &ProgressBar,
-) -> anyhow::Result<ExecutionReport> {
-    let starts = generate_pool(scene, e, count, seed, noise).context("generating new start states")?.demos;
+    progress: ProgressFn,
+) -> Result<ExecutionReport> {
+    let starts = generate_pool(scene, e, count, seed, noise).context_with(|| "generating new start states".to_string())?.demos;
+    let done = std::sync::atomic::AtomicUsize::new(0);
     let trials: Vec<Trial> = starts
         .par_iter()
         .enumerate()
         .map(|(i, d)| {
-            let t = run_trial(scene, kb, roles, demos, template, &d.start, noise, derive_seed(seed, 1000 + i as u64), i);
-            bar.inc(1);
+            let t = run_trial(scene, kb, roles, demos, template, &d.start, noise, slhap_sim::seed::derive(seed, 1000 + i as u64 + 1), i);
+            let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+            progress(&crate::Progress::new("executing predicted goals", n, count));
             t
         })
         .collect();
@@ -141,7 +142,7 @@ pub fn run_trial(
 ) -> Trial {
     let mut goal_out = None;
     let mut motion = 0.0;
-    let result = (|| -> anyhow::Result<GoalCheck> {
+    let result = (|| -> Result<GoalCheck> {
         let mut world = world_at(scene, start)?;
         world.step_for(SETTLE_START);
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -163,10 +164,10 @@ pub fn run_trial(
 }
 
 /// The pose of `frame` in a snapshot (`<frame>_x .. _ow`), or an error naming the missing key.
-fn snapshot_pose(s: &Snapshot, frame: &str) -> anyhow::Result<Isometry3<f64>> {
+fn snapshot_pose(s: &Snapshot, frame: &str) -> Result<Isometry3<f64>> {
     let v = |suffix: &str| {
         let key = format!("{frame}_{suffix}");
-        s.get(&key).filter(|x| x.is_finite()).ok_or_else(|| anyhow::anyhow!("start state: value `{key}` is missing or not a number"))
+        s.get(&key).filter(|x| x.is_finite()).ok_or_else(|| crate::invalid!("start state: value `{key}` is missing or not a number"))
     };
     let q = nalgebra::Quaternion::new(v("ow")?, v("ox")?, v("oy")?, v("oz")?);
     // Every component is finite (checked above), so the norm is a number.
@@ -178,7 +179,7 @@ fn snapshot_pose(s: &Snapshot, frame: &str) -> anyhow::Result<Isometry3<f64>> {
 
 /// A world of `scene` in the state a snapshot records: every movable object at its recorded
 /// pose, the youBot's base at the recorded `base_link` pose and its arm at the recorded joints.
-pub fn world_at(scene: &Scene, s: &Snapshot) -> anyhow::Result<World> {
+pub fn world_at(scene: &Scene, s: &Snapshot) -> Result<World> {
     let mut world = World::new(scene)?;
     for (i, o) in scene.objects.iter().enumerate() {
         if o.is_dynamic() {
@@ -193,48 +194,14 @@ pub fn world_at(scene: &Scene, s: &Snapshot) -> anyhow::Result<World> {
         *q = s
             .get(name)
             .filter(|x| x.is_finite())
-            .ok_or_else(|| anyhow::anyhow!("start state: value `{name}` is missing or not a number"))?;
+            .ok_or_else(|| crate::invalid!("start state: value `{name}` is missing or not a number"))?;
     }
     world.teleport_youbot(&base, &arm, [0.0; 2])?;
     Ok(world)
 }
 
-/// Steps until the robot's paths end (at most `MOTION_LIMIT` s).
-pub fn wait_idle(world: &mut World) -> anyhow::Result<()> {
-    let limit = world.time() + MOTION_LIMIT;
-    while !world.youbot().is_some_and(|r| r.is_idle()) {
-        if world.time() > limit {
-            bail!("the robot did not finish its motion within {MOTION_LIMIT} s");
-        }
-        world.step();
-    }
-    world.check_finite()?;
-    Ok(())
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
-}
-
-/// Drives the base to `target` at the demonstrations' pace (0.3 m/s, at least 1 s).
-fn drive_base(world: &mut World, target: &BasePose) -> anyhow::Result<()> {
-    let bot = world.youbot_mut().ok_or(slhap_sim::SimError::NoRobot)?;
-    let d = bot.state().base;
-    let dist = (target.x - d.x).hypot(target.y - d.y);
-    bot.move_base_to(target, (dist / 0.3).max(1.0) + 0.5 * wrap(target.yaw - d.yaw).abs());
-    wait_idle(world)
-}
-
-/// Moves the arm to `q` at the demonstrations' pace (1 rad/s on the largest joint, at least 1 s).
-fn drive_arm(world: &mut World, q: &[f64; 5]) -> anyhow::Result<()> {
-    let bot = world.youbot_mut().ok_or(slhap_sim::SimError::NoRobot)?;
-    let d = (0..5).map(|i| (q[i] - bot.state().arm[i]).abs()).fold(0.0, f64::max);
-    bot.move_arm_to(q, d.max(1.0));
-    wait_idle(world)
-}
-
 /// Commands the robot to the goal: base pose, then joint angles, then the tool-tip pose.
-pub fn drive_to_goal(world: &mut World, kb: &KnowledgeBase, roles: &FrameRoles, goal: &Goal) -> anyhow::Result<()> {
+pub fn drive_to_goal(world: &mut World, kb: &KnowledgeBase, roles: &FrameRoles, goal: &Goal) -> Result<()> {
     let base_frame = kb.resolve_role("base", roles, "execution")?;
     let tip_frame = kb.resolve_role("tool_tip", roles, "execution")?;
     let mut base_goal = None;
@@ -266,7 +233,7 @@ pub fn drive_to_goal(world: &mut World, kb: &KnowledgeBase, roles: &FrameRoles, 
     if let Some(f) = tip_goal {
         let sol = solve_tool_tip(world, &tip_frame, f)?;
         let now = world.youbot().ok_or(slhap_sim::SimError::NoRobot)?.state().base;
-        if (sol.base.x - now.x).hypot(sol.base.y - now.y) > 1e-4 || wrap(sol.base.yaw - now.yaw).abs() > 1e-4 {
+        if (sol.base.x - now.x).hypot(sol.base.y - now.y) > 1e-4 || slhap_sim::angle::wrap_angle(sol.base.yaw - now.yaw).abs() > 1e-4 {
             drive_base(world, &sol.base)?;
         }
         drive_arm(world, &sol.arm)?;
@@ -294,10 +261,10 @@ fn yaw_of(q: [f64; 4]) -> f64 {
 /// e.g. a roll about the approach axis beyond joint 5's limits) the approach axis only. Orientation free: the fingertip position for the palm to land on
 /// its target, iterated since the offset turns with the solution's orientation. The base is
 /// held; it moves only if the arm alone cannot reach.
-fn solve_tool_tip(world: &World, frame: &str, f: &FrameGoal) -> anyhow::Result<IkSolution> {
+fn solve_tool_tip(world: &World, frame: &str, f: &FrameGoal) -> Result<IkSolution> {
     let bot = world.youbot().ok_or(slhap_sim::SimError::NoRobot)?;
     let model = &bot.model;
-    let palm = model.tree.link(frame).ok_or_else(|| anyhow::anyhow!("the youBot has no link `{frame}` (the tool tip role)"))?;
+    let palm = model.tree.link(frame).ok_or_else(|| crate::invalid!("the youBot has no link `{frame}` (the tool tip role)"))?;
     let state = bot.state();
     let (base, arm) = (state.base, state.arm);
     let palm_pose_of = |b: &BasePose, a: &[f64; 5]| model.link_poses(b, a, [0.0; 2])[palm];
@@ -319,7 +286,7 @@ fn solve_tool_tip(world: &World, frame: &str, f: &FrameGoal) -> anyhow::Result<I
         let full = IkTarget { position: tip.translation.vector, orientation: Orientation::Full(tip.rotation) };
         let axis =
             IkTarget { position: tip.translation.vector, orientation: Orientation::Axis(Unit::new_normalize(tip.rotation * Vector3::z())) };
-        return solve(&[full, axis]).ok_or_else(|| anyhow::anyhow!("tool-tip goal unreachable at {:?}", f.position));
+        return solve(&[full, axis]).ok_or_else(|| crate::invalid!("tool-tip goal unreachable at {:?}", f.position));
     }
     let mut rotation = palm_pose_of(&base, &arm).rotation;
     let mut best = None;
@@ -334,5 +301,5 @@ fn solve_tool_tip(world: &World, frame: &str, f: &FrameGoal) -> anyhow::Result<I
             break;
         }
     }
-    best.ok_or_else(|| anyhow::anyhow!("tool-tip goal unreachable at {:?}", f.position))
+    best.ok_or_else(|| crate::invalid!("tool-tip goal unreachable at {:?}", f.position))
 }

@@ -2,6 +2,7 @@
 //! the kinematic model's link poses and one frozen collision scene per link; a held object is
 //! checked as part of the robot. Also the validity checker of the joint-space RRT-Connect.
 
+use crate::error::Result;
 use nalgebra::{DVector, Isometry3};
 use slhap_learning::plan::Validity;
 use slhap_learning::tsr::circle::wrap_pi;
@@ -86,7 +87,7 @@ impl RobotChecker {
     /// Freezes `world`'s geometry: every object is an obstacle except the floor (the base rides
     /// on a planar joint and its wheels stand on it), the objects in `ignore`, and the held
     /// object, which moves with the fingertip at `grasp` (its pose in the fingertip frame).
-    pub fn new(world: &World, ignore: &[ObjectId], held: Option<(ObjectId, Isometry3<f64>)>) -> anyhow::Result<RobotChecker> {
+    pub fn new(world: &World, ignore: &[ObjectId], held: Option<(ObjectId, Isometry3<f64>)>) -> Result<RobotChecker> {
         let bot = world.youbot().ok_or(slhap_sim::SimError::NoRobot)?;
         let mut exclude: Vec<ObjectId> = world.scene().of_kind(ObjectKind::Floor);
         exclude.extend_from_slice(ignore);
@@ -192,7 +193,7 @@ impl RobotChecker {
 
     /// The same checker, also checking `held` (an object and its pose in the fingertip frame)
     /// against the robot's base, though not against the scene.
-    pub fn with_held_against_base(mut self, world: &World, held: (ObjectId, Isometry3<f64>)) -> anyhow::Result<RobotChecker> {
+    pub fn with_held_against_base(mut self, world: &World, held: (ObjectId, Isometry3<f64>)) -> Result<RobotChecker> {
         self.held_vs_base = Some(against_base(world, held)?);
         Ok(self)
     }
@@ -261,7 +262,7 @@ impl Validity<DVector<f64>> for ClearanceKeeping<'_> {
 
 /// The held object's collision scene against the youBot's base link, with the link's tree index
 /// and the grasp.
-fn against_base(world: &World, (object, grasp): (ObjectId, Isometry3<f64>)) -> anyhow::Result<(usize, CollisionScene, Isometry3<f64>)> {
+fn against_base(world: &World, (object, grasp): (ObjectId, Isometry3<f64>)) -> Result<(usize, CollisionScene, Isometry3<f64>)> {
     let bot = world.youbot().ok_or(slhap_sim::SimError::NoRobot)?;
     let base = bot.model.tree.link("base_link").unwrap_or(bot.model.tree.root);
     Ok((base, world.object_against_link_scene(object, base)?, grasp))

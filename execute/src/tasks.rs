@@ -6,12 +6,12 @@
 //! A demonstrated plan (main1) runs the same way: the task instances the HTN learned from its
 //! narration holds, each expanded in turn.
 
-use super::record::ExecutionRecording;
-use super::scenario::{Sequence, Skill};
-use super::verdict::PrimitiveResult;
-use anyhow::Context;
+use crate::episode::ExecutionRecording;
+use crate::error::{Context as _, ExecuteError, Result};
+use crate::scenario::{Sequence, Skill};
+use crate::verdict::PrimitiveResult;
 use serde::Serialize;
-use slhap_learning::hierarchy::{Dialogue, Expansion, Htn, ObjectCatalog, Reply, TaskRef, bind_by_kind, expand};
+use slhap_learning::hierarchy::{Dialogue, Expansion, Htn, ObjectCatalog, Reply, TaskRef, bind_by_kind, expand, scene_state};
 use slhap_sim::task::PrimitiveCall;
 use slhap_sim::{ObjectKind, Scene};
 
@@ -61,14 +61,14 @@ impl CommandRun {
 
 /// Teaches "add nut" and "add three nuts" through the dialogue with `scene`'s objects; the
 /// HTN learned and the catalogue it names objects from.
-pub fn teach_add_three_nuts(scene: &Scene) -> anyhow::Result<(Htn, ObjectCatalog)> {
+pub fn teach_add_three_nuts(scene: &Scene) -> Result<(Htn, ObjectCatalog)> {
     let catalog = ObjectCatalog::from_scene(scene);
-    let state = crate::commands::htn::scene_state(scene, &catalog)?;
+    let state = scene_state(scene, &catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
     let mut d = Dialogue::new(catalog.clone(), state, true);
     for line in TEACHING {
         match d.handle(line) {
             Reply::Say(_) => {}
-            other => anyhow::bail!("teaching `{line}`: the dialogue answered {:?}", other.lines()),
+            other => crate::bail!("teaching `{line}`: the dialogue answered {:?}", other.lines()),
         }
     }
     Ok((d.learner().htn().clone(), catalog))
@@ -85,12 +85,12 @@ pub fn run_command(
     skills: &[Skill],
     seed: u64,
     record: Option<&std::path::Path>,
-) -> anyhow::Result<CommandRun> {
+) -> Result<CommandRun> {
     let t0 = std::time::Instant::now();
-    let state = crate::commands::htn::scene_state(scene, catalog)?;
+    let state = scene_state(scene, catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
     let task_ref = TaskRef::Compound(task.to_string());
-    let args = bind_by_kind(htn, catalog, &task_ref, objects).with_context(|| format!("`{task}` on {objects:?}"))?;
-    let ex = expand(htn, catalog, &state, &task_ref, &args).with_context(|| format!("`{task}` on {objects:?}"))?;
+    let args = bind_by_kind(htn, catalog, &task_ref, objects).context_with(|| format!("`{task}` on {objects:?}"))?;
+    let ex = expand(htn, catalog, &state, &task_ref, &args).context_with(|| format!("`{task}` on {objects:?}"))?;
     let command = format!("{task} ({})", objects.join(", "));
     run_expansions(scene, &command, &[ex], objects, skills, seed, record, t0)
 }
@@ -98,13 +98,13 @@ pub fn run_command(
 /// The task instances an HTN learned from a demonstration holds (its roots), each expanded in
 /// turn from the scene's state with the objects the demonstration bound: the demonstrated plan
 /// as the learned hierarchy executes it.
-pub fn expand_roots(scene: &Scene, htn: &Htn, catalog: &ObjectCatalog) -> anyhow::Result<Vec<Expansion>> {
-    let mut state = crate::commands::htn::scene_state(scene, catalog)?;
+pub fn expand_roots(scene: &Scene, htn: &Htn, catalog: &ObjectCatalog) -> Result<Vec<Expansion>> {
+    let mut state = scene_state(scene, catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
     let mut out = Vec::new();
     for node in &htn.roots {
         let args: Vec<Option<String>> = node.args.iter().cloned().map(Some).collect();
         let ex =
-            expand(htn, catalog, &state, &node.task, &args).with_context(|| format!("{} ({})", node.task.label(), node.args.join(", ")))?;
+            expand(htn, catalog, &state, &node.task, &args).context_with(|| format!("{} ({})", node.task.label(), node.args.join(", ")))?;
         state = ex.state.clone();
         out.push(ex);
     }
@@ -122,7 +122,7 @@ pub fn run_learned_plan(
     skills: &[Skill],
     seed: u64,
     record: Option<&std::path::Path>,
-) -> anyhow::Result<CommandRun> {
+) -> Result<CommandRun> {
     let t0 = std::time::Instant::now();
     let expansions = expand_roots(scene, htn, catalog)?;
     run_expansions(scene, plan, &expansions, &[], skills, seed, record, t0)
@@ -140,7 +140,7 @@ fn run_expansions(
     seed: u64,
     record: Option<&std::path::Path>,
     t0: std::time::Instant,
-) -> anyhow::Result<CommandRun> {
+) -> Result<CommandRun> {
     let calls: Vec<PrimitiveCall> = expansions.iter().flat_map(|e| e.calls.iter().cloned()).collect();
     let mut world = slhap_sim::World::new(scene)?;
     let mut recording = match record {
@@ -152,7 +152,7 @@ fn run_expansions(
     let mut narration = Vec::new();
     for ev in expansions.iter().flat_map(|e| &e.events) {
         // A task's line is about its first primitive, the next one to run.
-        let call = *calls.peek().ok_or_else(|| anyhow::anyhow!("the expansion of `{command}` has fewer primitives than start events"))?;
+        let call = *calls.peek().ok_or_else(|| crate::invalid!("the expansion of `{command}` has fewer primitives than start events"))?;
         let text = ev.text();
         if let (Some(r), false) = (&mut recording, seq.failed()) {
             r.say(&mut seq.exec.world, &text, call)?;

@@ -66,9 +66,9 @@ impl From<slhap_sim::SimError> for Failure {
 }
 
 /// Other errors (a wait that timed out) count as contact failures too.
-impl From<anyhow::Error> for Failure {
-    fn from(e: anyhow::Error) -> Failure {
-        Failure::new(FailureClass::Contact, format!("{e:#}"))
+impl From<crate::ExecuteError> for Failure {
+    fn from(e: crate::ExecuteError) -> Failure {
+        Failure::new(FailureClass::Contact, e.to_string())
     }
 }
 

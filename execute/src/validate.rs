@@ -1,0 +1,238 @@
+//! The closed-loop check of learned skills: learn the passage skills from one user's
+//! recordings, then let the youBot execute the nut episode (PickUpNut, Screw, Unscrew,
+//! PutDownNut) and the wheel episode (PickUpTire, Hang, Unhang, PutDownTire) in a scene and
+//! seeded perturbations of it, and optionally main1 from the hierarchy learned from the user's
+//! narration and the taught command "add three nuts to the right hub". The physics' predicates
+//! decide; the report holds every verdict, the failure classes and the goal errors.
+//!
+//! [`validate`] is the one entry point, for the command line, Rust tests and Python.
+
+use crate::error::{Context as _, Result};
+use crate::scenario::{SceneRun, Skill, learn_skills, perturbation, run_nut_episode, run_tire_episode};
+use crate::skill::{Source, TSR_PRIMITIVES, cases};
+use crate::tasks::{CommandRun, run_command, run_learned_plan, teach_add_three_nuts};
+use crate::verdict::FailureClass;
+use rayon::prelude::*;
+use serde::Serialize;
+use slhap_learning::hierarchy::learn_narrated;
+use slhap_sim::Scene;
+use slhap_sim::demonstration::UserRecordings;
+use slhap_sim::progress::{Counter, ProgressFn};
+use slhap_sim::task::Primitive;
+use std::path::PathBuf;
+
+/// The primitives of the two episodes, in execution order.
+pub const EPISODE_ORDER: [Primitive; 8] = [
+    Primitive::PickUpNut,
+    Primitive::Screw,
+    Primitive::Unscrew,
+    Primitive::PutDownNut,
+    Primitive::PickUpTire,
+    Primitive::Hang,
+    Primitive::Unhang,
+    Primitive::PutDownTire,
+];
+
+/// What to run besides the unperturbed scene.
+#[derive(Debug, Clone, Default)]
+pub struct ValidateSpec {
+    /// Where the skills' demonstrated intervals come from.
+    pub source: Option<Source>,
+    /// Seeded perturbations besides the scene itself.
+    pub perturb: usize,
+    /// Seed of the perturbations and the planners.
+    pub seed: u64,
+    /// Planner seeds (from `seed` on) for the taught command "add three nuts to the right hub".
+    pub command: usize,
+    /// Planner seeds (from `seed` on) for main1 from the hierarchy learned from the user's
+    /// narration of it.
+    pub main1: usize,
+    /// A folder to record the command's and main1's executions in
+    /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
+    pub record: Option<PathBuf>,
+}
+
+/// A skill as the report lists it.
+#[derive(Debug, Clone, Serialize)]
+pub struct LearnedSkill {
+    /// The demonstrated call.
+    pub call: String,
+    /// Where it was learned from.
+    pub source: String,
+    /// Wall time of the learning (s).
+    pub seconds: f64,
+}
+
+/// Successes and failure classes of one primitive over all scenes.
+#[derive(Debug, Clone, Serialize)]
+pub struct PrimitiveSummary {
+    /// The primitive.
+    pub primitive: String,
+    /// Scenes in which it was attempted.
+    pub attempted: usize,
+    /// Scenes in which its predicate held.
+    pub successes: usize,
+    /// Failures per class.
+    pub failures: Vec<(FailureClass, usize)>,
+    /// Median position error of the successes (mm).
+    pub median_position_error_mm: Option<f64>,
+    /// Largest position error of the successes (mm).
+    pub max_position_error_mm: Option<f64>,
+}
+
+/// Everything one validation measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct ValidationReport {
+    /// The scene's name.
+    pub scene: String,
+    /// The seed.
+    pub seed: u64,
+    /// Scenes executed (the unperturbed one and the perturbations).
+    pub scenes: usize,
+    /// The skills learned.
+    pub learned: Vec<LearnedSkill>,
+    /// Wall time of learning the skills and main1's hierarchy (s).
+    pub learning_seconds: f64,
+    /// Per primitive over all scenes, in execution order.
+    pub summary: Vec<PrimitiveSummary>,
+    /// Every scene's verdicts.
+    pub runs: Vec<SceneRun>,
+    /// The taught command, per planner seed.
+    pub commands: Vec<CommandRun>,
+    /// main1, per planner seed.
+    pub main1: Vec<CommandRun>,
+    /// Wall time of everything (s).
+    pub wall_seconds: f64,
+}
+
+impl ValidationReport {
+    /// Whether every attempted primitive of every scene, command and main1 run succeeded and
+    /// none was skipped.
+    pub fn all_succeeded(&self) -> bool {
+        self.runs.iter().all(|r| r.skipped.is_empty() && r.results.iter().all(|x| x.success))
+            && self.commands.iter().chain(&self.main1).all(|c| c.end_to_end())
+    }
+}
+
+/// Summarises the runs per primitive, in execution order.
+pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
+    EPISODE_ORDER
+        .iter()
+        .filter(|p| runs.iter().flat_map(|r| r.results.iter()).any(|r| r.primitive == p.name()))
+        .map(|p| {
+            let rs: Vec<_> = runs.iter().flat_map(|r| r.results.iter()).filter(|r| r.primitive == p.name()).collect();
+            let mut errs: Vec<f64> = rs.iter().filter(|r| r.success).filter_map(|r| r.position_error_mm).collect();
+            errs.sort_by(f64::total_cmp);
+            PrimitiveSummary {
+                primitive: p.name().to_string(),
+                attempted: rs.len(),
+                successes: rs.iter().filter(|r| r.success).count(),
+                failures: FailureClass::ALL
+                    .iter()
+                    .map(|c| (*c, rs.iter().filter(|r| r.failure == Some(*c)).count()))
+                    .filter(|(_, n)| *n > 0)
+                    .collect(),
+                median_position_error_mm: errs.get(errs.len() / 2).copied(),
+                max_position_error_mm: errs.last().copied(),
+            }
+        })
+        .collect()
+}
+
+/// Executes the nut episode and the wheel episode with `skills` in `scenes` scenes: `scene`
+/// itself and seeded perturbations of it, each episode in its own world, in parallel. A
+/// scene's run lists the nut episode's primitives, then the wheel's.
+pub fn run_scenes(scene: &Scene, skills: &[Skill], scenes: usize, seed: u64, progress: ProgressFn) -> Result<Vec<SceneRun>> {
+    let counter = Counter::new("executing episodes", 2 * scenes, progress);
+    let episodes: Vec<Result<SceneRun>> = (0..2 * scenes)
+        .into_par_iter()
+        .map(|j| {
+            let (i, wheel) = (j / 2, j % 2 == 1);
+            let (p, s) = (perturbation(seed, i), seed.wrapping_add(i as u64));
+            let out = if wheel { run_tire_episode(scene, skills, i, &p, s) } else { run_nut_episode(scene, skills, i, &p, s) };
+            counter.inc();
+            out
+        })
+        .collect();
+    let mut runs: Vec<SceneRun> = Vec::new();
+    for e in episodes {
+        let e = e?;
+        match runs.last_mut() {
+            Some(r) if r.index == e.index => {
+                r.results.extend(e.results);
+                r.skipped.extend(e.skipped);
+                r.wall_seconds += e.wall_seconds;
+            }
+            _ => runs.push(e),
+        }
+    }
+    Ok(runs)
+}
+
+/// The closed loop: learns the passage skills from `user`'s recordings (identified intervals
+/// unless `spec.source` says otherwise) and executes them in `scene` as `spec` asks; returns
+/// the report. Errors are setup problems (no robot, no recording of main1, a file that cannot
+/// be written); a primitive that fails is a verdict in the report.
+pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progress: ProgressFn) -> Result<ValidationReport> {
+    if scene.robot.is_none() {
+        crate::bail!("scene `{}` ({}): no robot to execute with", scene.name, scene.file);
+    }
+    if let Some(d) = &spec.record {
+        std::fs::create_dir_all(d).map_err(|source| crate::ExecuteError::Io { path: d.clone(), source })?;
+    }
+    let t = std::time::Instant::now();
+    let cases = cases(user, &TSR_PRIMITIVES, spec.source.unwrap_or(Source::Identified))?;
+    let skills = learn_skills(&cases)?;
+    // main1 as the hierarchy learned from the user's narration of it executes it.
+    let main1_htn = if spec.main1 > 0 {
+        let k = user
+            .demos
+            .iter()
+            .position(|d| d.meta.plan == "main1")
+            .context_with(|| format!("main1: {} has no recording of main1 to learn its hierarchy from", user.user))?;
+        let (catalog, session) = learn_narrated(&user.demos[k], &user.labels[k], 1.0, spec.seed)?;
+        Some((catalog, session.htn))
+    } else {
+        None
+    };
+    let learning_seconds = t.elapsed().as_secs_f64();
+    let scenes = spec.perturb + 1;
+    let runs = run_scenes(scene, &skills, scenes, spec.seed, progress)?;
+    let summary = summarise(&runs);
+    let file = |name: &str, seed: u64| spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));
+    let commands: Vec<CommandRun> = if spec.command > 0 {
+        let (htn, catalog) = teach_add_three_nuts(scene)?;
+        let hub = ["right hub".to_string()];
+        (0..spec.command)
+            .into_par_iter()
+            .map(|k| {
+                let seed = spec.seed.wrapping_add(k as u64);
+                run_command(scene, &htn, &catalog, "add three nuts", &hub, &skills, seed, file("add_three_nuts", seed).as_deref())
+            })
+            .collect::<Result<_>>()?
+    } else {
+        Vec::new()
+    };
+    let main1: Vec<CommandRun> = match &main1_htn {
+        Some((catalog, htn)) => (0..spec.main1)
+            .into_par_iter()
+            .map(|k| {
+                let seed = spec.seed.wrapping_add(k as u64);
+                run_learned_plan(scene, htn, catalog, "main1", &skills, seed, file("main1", seed).as_deref())
+            })
+            .collect::<Result<_>>()?,
+        None => Vec::new(),
+    };
+    Ok(ValidationReport {
+        scene: scene.name.clone(),
+        seed: spec.seed,
+        scenes,
+        learned: skills.iter().map(|s| LearnedSkill { call: s.call.to_string(), source: s.source.clone(), seconds: s.seconds }).collect(),
+        learning_seconds,
+        summary,
+        runs,
+        commands,
+        main1,
+        wall_seconds: t.elapsed().as_secs_f64(),
+    })
+}
