@@ -115,13 +115,7 @@ impl CaseArgs {
     /// dataset's user 1 (generated in a temporary folder that is removed once read).
     pub fn user_recordings(&self) -> anyhow::Result<UserRecordings> {
         let mut users = if self.paths.is_empty() {
-            let tmp = std::env::temp_dir().join(format!("slhap-tsr-{}", std::process::id()));
-            let config = slhap_sim::demonstration::DemoConfig::default();
-            slhap_recorder::generate_default(1, 1, &config, &tmp, None, &slhap_sim::progress::quiet)?;
-            let users = slhap_recorder::load_users_at(std::slice::from_ref(&tmp));
-            // Best effort: a leftover temporary folder does no harm.
-            let _ = std::fs::remove_dir_all(&tmp);
-            users?
+            vec![slhap_execute::validate::default_user(1)?]
         } else {
             slhap_recorder::load_users_at(&self.paths)?
         };

@@ -1,4 +1,5 @@
-//! Issue 9: the youBot executes the primitives learned from identified demonstrations (no
+//! Issue 9 (the closed loop itself is tested through the library in
+//! `execute/tests/closed_loop.rs`): the youBot executes the primitives learned from identified demonstrations (no
 //! ground truth on the path) — the nut's PickUpNut, Screw, Unscrew, PutDownNut and the wheel's
 //! PickUpTire, Hang, Unhang, PutDownTire — in the default scene and in seeded perturbations of
 //! it (hub moved and turned, a box beside it), the plan main1 and the taught command, and the
@@ -8,41 +9,6 @@ use std::process::{Command, Output};
 
 fn run(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_slhap")).args(args).output().expect("run slhap")
-}
-
-#[test]
-fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes() {
-    let out = run(&["validate", "--perturb", "3", "--seed", "1", "--json"]);
-    assert!(out.status.success(), "slhap validate: {}", String::from_utf8_lossy(&out.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
-    assert_eq!(v["scenes"], 4);
-    // Learned from identified intervals, not from ground truth.
-    for l in v["learned"].as_array().unwrap() {
-        assert!(l["source"].as_str().unwrap().contains("identified"), "{l}");
-    }
-    let runs = v["runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 4);
-    // Scene 0 is the unperturbed mockup; the others really moved the hub.
-    assert_eq!(runs[0]["perturbation"]["hub_shift"], 0.0);
-    assert!(runs[1..].iter().any(|r| r["perturbation"]["hub_shift"].as_f64().unwrap().abs() > 0.01));
-    for r in runs {
-        for x in r["results"].as_array().unwrap() {
-            // Every primitive is judged by a named predicate; a failure carries its class.
-            assert!(!x["predicate"].as_str().unwrap().is_empty());
-            assert_eq!(x["success"].as_bool().unwrap(), x["failure"].is_null(), "{x}");
-        }
-    }
-    // The unperturbed scene: all eight primitives succeed, the nut seated within 1 mm of the
-    // stud's axis (the predicate's own tolerance) and back on the table, the wheel hung on the
-    // hub's three studs and back on the table.
-    let first: Vec<bool> = runs[0]["results"].as_array().unwrap().iter().map(|x| x["success"].as_bool().unwrap()).collect();
-    assert_eq!(first, vec![true; 8], "{}", runs[0]);
-    let names: Vec<&str> = v["summary"].as_array().unwrap().iter().map(|s| s["primitive"].as_str().unwrap()).collect();
-    assert_eq!(names, ["PickUpNut", "Screw", "Unscrew", "PutDownNut", "PickUpTire", "Hang", "Unhang", "PutDownTire"]);
-    for s in v["summary"].as_array().unwrap() {
-        let (ok, n) = (s["successes"].as_u64().unwrap(), s["attempted"].as_u64().unwrap());
-        assert!(n >= 1 && ok * 4 >= n * 3, "{}: {ok}/{n}", s["primitive"]);
-    }
 }
 
 #[test]

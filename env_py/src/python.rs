@@ -552,6 +552,59 @@ fn read_episode<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
     Ok(d)
 }
 
+/// The closed loop (`slhap_execute::validate::validate`): skills learned from one user's
+/// recordings (`paths`: files or folders; none: user 1 of a fresh default dataset) executed in
+/// `scene` (a file, `builtin:<name>`, or the default mockup) and its perturbations; the report
+/// as JSON. The GIL is released while it runs.
+#[pyfunction]
+#[pyo3(signature = (paths, scene=None, user=None, perturb=0, seed=0, command=0, main1=0, record=None, source="identified"))]
+#[allow(clippy::too_many_arguments)]
+fn validate_json(
+    py: Python<'_>,
+    paths: Vec<PathBuf>,
+    scene: Option<String>,
+    user: Option<String>,
+    perturb: usize,
+    seed: u64,
+    command: usize,
+    main1: usize,
+    record: Option<PathBuf>,
+    source: &str,
+) -> PyResult<String> {
+    use slhap_execute::skill::Source;
+    use slhap_execute::validate::{ValidateSpec, default_user, validate};
+    for (name, n) in [("perturb", perturb), ("command", command), ("main1", main1)] {
+        if n > 1000 {
+            return Err(PyValueError::new_err(format!("{name}={n}: expected at most 1000")));
+        }
+    }
+    let source = Source::parse(source)
+        .ok_or_else(|| PyValueError::new_err(format!("source={source:?}: expected 'identified' or 'ground-truth'")))?;
+    let scene = match scene.as_deref() {
+        None => slhap_sim::Scene::default_scene(),
+        Some(s) if s.starts_with("builtin:") => slhap_sim::Scene::builtin(&s["builtin:".len()..]),
+        Some(path) => slhap_sim::Scene::load(std::path::Path::new(path)),
+    }
+    .map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
+    let spec = ValidateSpec { source: Some(source), perturb, seed, command, main1, record };
+    let run = || -> Result<String, String> {
+        let users = if paths.is_empty() {
+            vec![default_user(1).map_err(|e| e.to_string())?]
+        } else {
+            slhap_recorder::load_users_at(&paths).map_err(|e| format!("recordings: {e}"))?
+        };
+        let chosen = match &user {
+            Some(u) => users.into_iter().find(|x| &x.user == u).ok_or_else(|| format!("user={u:?}: no recordings by that user"))?,
+            None => users.into_iter().next().ok_or_else(|| "recordings: none given".to_string())?,
+        };
+        let report = validate(&scene, &chosen, &spec, &slhap_sim::progress::quiet).map_err(|e| e.to_string())?;
+        serde_json::to_string(&report).map_err(|e| e.to_string())
+    };
+    py.detach(|| catch_unwind(AssertUnwindSafe(run)))
+        .map_err(|p| PyRuntimeError::new_err(format!("validate: Rust panic: {}", panic_message(p))))?
+        .map_err(PyValueError::new_err)
+}
+
 /// The extension module `slhap._native`.
 #[pymodule]
 #[pyo3(name = "_native")]
@@ -566,6 +619,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVecCore>()?;
     m.add_class::<PyEpisodeRecorder>()?;
     m.add_function(wrap_pyfunction!(read_episode, m)?)?;
+    m.add_function(wrap_pyfunction!(validate_json, m)?)?;
     m.add("ACTION_DIM", ACTION_DIM)?;
     m.add("ROBOT_OBS", ROBOT_OBS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -87,7 +87,7 @@ impl KinematicBot {
         let mid = self.base.yaw + 0.5 * w * dt;
         let (c, sn) = (mid.cos(), mid.sin());
         let v = [c * f - sn * l, sn * f + c * l, w];
-        self.base = BasePose::new(self.base.x + v[0] * dt, self.base.y + v[1] * dt, wrap(self.base.yaw + w * dt));
+        self.base = BasePose::new(self.base.x + v[0] * dt, self.base.y + v[1] * dt, slhap_sim::angle::wrap_angle(self.base.yaw + w * dt));
         self.base_velocity = v;
         let mut q = self.arm;
         for (qi, vi) in q.iter_mut().zip(cmd.arm) {
@@ -115,11 +115,6 @@ impl KinematicBot {
             tip: self.tip,
         }
     }
-}
-
-/// An angle in [-π, π).
-pub fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
 /// Drives the youBot of `world` under `cmd` for `frame_skip` physics steps:

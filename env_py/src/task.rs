@@ -136,7 +136,7 @@ pub fn grasp_and_lift(world: &mut World, id: ObjectId) -> Result<(), EnvError> {
     let down = Orientation::Axis(Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0)));
     let model = world.youbot().ok_or(slhap_sim::SimError::NoRobot)?.model.clone();
     let open = model.finger_limits[0].1;
-    let seed = [2.95, 1.5, -1.4, 3.0, 2.95];
+    let seed = slhap_sim::robot::FORWARD;
     let options = IkOptions { move_base: false, ..IkOptions::default() };
     let at = solve_ik(&model, &IkTarget { position: g.coords, orientation: down }, &base, &seed, &options)
         .map_err(|e| EnvError::Setup(format!("grasping `{name}`: {e}")))?;

@@ -21,15 +21,13 @@ use rayon::prelude::*;
 use serde::Serialize;
 use slhap_learning::relevance::{Demonstration, FrameGoal, FrameRoles, Goal, GoalCheck, KnowledgeBase, Snapshot, predict_goal};
 use slhap_sim::demonstration::{MoveExperiment, NoiseParams, feature_snapshot};
-use slhap_sim::robot::{ARM_JOINTS, BASE_LINK, BasePose, CANDLE, IkOptions, IkSolution, IkTarget, Orientation, solve_ik};
+use slhap_sim::robot::{ARM_JOINTS, BASE_LINK, BasePose, CANDLE, FORWARD, IkOptions, IkSolution, IkTarget, Orientation, solve_ik};
 use slhap_sim::{ObjectId, Scene, World};
 
 /// Seconds the world settles in a new start state before the start snapshot.
 const SETTLE_START: f64 = 0.3;
 /// Seconds the robot settles after its paths end, before the end snapshot.
 const SETTLE_END: f64 = 0.5;
-/// An IK seed posture with the arm reaching forward over the front of the base, tool down.
-pub const FORWARD: [f64; 5] = [2.95, 1.5, -1.4, 3.0, 2.95];
 /// Palm position error (m) below which the free-orientation IK iteration stops.
 const PALM_TOLERANCE: f64 = 5e-4;
 

@@ -77,7 +77,7 @@ impl Execution {
 
     fn next_seed(&mut self) -> u64 {
         self.calls += 1;
-        self.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15).wrapping_add(self.calls)
+        slhap_sim::seed::sequence(self.seed, self.calls)
     }
 
     /// The robot, with the held object, against the scene.

@@ -5,11 +5,10 @@
 
 use crate::collision::{Config, RobotChecker};
 use crate::drive::{CARTESIAN_SPEED, CARTESIAN_TURN, TRACK_JOINT_SPEED};
-use crate::moves::FORWARD;
 use crate::verdict::{Failure, FailureClass};
 use nalgebra::{Isometry3, Translation3};
 use slhap_learning::tsr::circle::wrap_pi;
-use slhap_sim::robot::{BasePose, CANDLE, IkOptions, IkTarget, Orientation, YoubotModel, solve_ik};
+use slhap_sim::robot::{BasePose, CANDLE, FORWARD, IkOptions, IkTarget, Orientation, YoubotModel, solve_ik};
 
 /// Largest fingertip step between path samples (m).
 pub const PATH_STEP: f64 = 0.002;

@@ -61,7 +61,7 @@ pub fn perturbation(seed: u64, index: usize) -> Perturbation {
     if index == 0 {
         return Perturbation::default();
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ (0x5045_5254 + index as u64).wrapping_mul(0x9E37_79B9));
+    let mut rng = ChaCha8Rng::seed_from_u64(slhap_sim::seed::perturbation(seed, index));
     let hub_shift = rng.random_range(-MAX_HUB_SHIFT..=MAX_HUB_SHIFT);
     let hub_turn = rng.random_range(-MAX_HUB_TURN..=MAX_HUB_TURN);
     let obstacle = rng.random_bool(0.5);

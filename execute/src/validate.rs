@@ -236,3 +236,17 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
         wall_seconds: t.elapsed().as_secs_f64(),
     })
 }
+
+/// User 1 of a fresh default dataset seeded `seed` (main1, main2, nut, tire on the default
+/// scene), written to a temporary folder and read back as a user of the files would read it;
+/// the folder is removed once read.
+pub fn default_user(seed: u64) -> Result<UserRecordings> {
+    let tmp = std::env::temp_dir().join(format!("slhap-tsr-{}", std::process::id()));
+    let config = slhap_sim::demonstration::DemoConfig::default();
+    slhap_recorder::generate_default(1, seed, &config, &tmp, None, &slhap_sim::progress::quiet)
+        .map_err(|e| crate::ExecuteError::invalid(format!("generating the default dataset: {e}")))?;
+    let users = slhap_recorder::load_users_at(std::slice::from_ref(&tmp));
+    // Best effort: a leftover temporary folder does no harm.
+    let _ = std::fs::remove_dir_all(&tmp);
+    users?.into_iter().next().context_with(|| "the default dataset has no users".to_string())
+}

@@ -40,11 +40,8 @@ pub const SAMPLE_FRAMES: [&str; 20] = [
 ];
 
 /// splitmix64: a well-mixed 64-bit hash of `x`.
-fn mix(mut x: u64) -> u64 {
-    x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-    x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-    x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    x ^ (x >> 31)
+fn mix(x: u64) -> u64 {
+    slhap_sim::seed::finalise(x.wrapping_add(slhap_sim::seed::GOLDEN))
 }
 
 /// A number in [0, 1) determined by the seed and two indices.

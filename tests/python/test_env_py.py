@@ -297,6 +297,22 @@ def test_render():
     assert env.metadata["render_fps"] == 20
 
 
+def test_validate_runs_the_closed_loop_and_records_the_command():
+    # The taught command "add three nuts to the right hub", executed by the youBot with the
+    # skills learned from user 1's identified demonstrations, recorded for the layout check.
+    report = slhap.validate(command=1, record=OUT / "validate")
+    assert [s["primitive"] for s in report["summary"]] == [
+        "PickUpNut", "Screw", "Unscrew", "PutDownNut", "PickUpTire", "Hang", "Unhang", "PutDownTire"]
+    assert all(s["successes"] == s["attempted"] == 1 for s in report["summary"]), report["summary"]
+    assert all("identified" in l["source"] for l in report["learned"])
+    (c,) = report["commands"]
+    assert len(c["seated"]) == c["studs"] == 3, c["seated"]
+    assert (OUT / "validate" / "add_three_nuts_seed0.mcap").stat().st_size > 10_000
+    expect(ValueError, lambda: slhap.validate(perturb=5000), ["perturb=5000"])
+    expect(ValueError, lambda: slhap.validate(scene="/nonexistent/scene.toml"), ["/nonexistent/scene.toml"])
+    expect(ValueError, lambda: slhap.validate(source="oracle"), ["source"])
+
+
 def main():
     tests = [(n, f) for n, f in globals().items() if n.startswith("test_") and callable(f)]
     failed = 0

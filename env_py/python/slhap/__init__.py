@@ -10,7 +10,8 @@
     envs = gym.make_vec("slhap/YoubotReach-v0", num_envs=8, vectorization_mode="vector_entry_point")
 
 ``slhap.wrappers.RecordMcap(env, path)`` records episodes as MCAP files;
-``slhap.read_mcap(file)`` reads one back as numpy arrays.
+``slhap.read_mcap(file)`` reads one back as numpy arrays; ``slhap.validate(...)`` runs the
+closed loop (skills learned from demonstrations, executed by the youBot) and returns its report.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ __all__ = [
     "PrimitiveVectorEnv",
     "TireRotationVectorEnv",
     "read_mcap",
+    "validate",
     "wrappers",
     "ENV_IDS",
 ]
@@ -64,6 +66,38 @@ def _register():
 
 
 _register()
+
+
+def validate(
+    recordings: list[str | Path] | None = None,
+    *,
+    scene: str | None = None,
+    user: str | None = None,
+    perturb: int = 0,
+    seed: int = 0,
+    command: int = 0,
+    main1: int = 0,
+    record: str | Path | None = None,
+    source: str = "identified",
+) -> dict[str, Any]:
+    """The closed loop, as ``slhap validate --json`` runs it: the passage skills learned from one
+    user's recordings (files or folders; default: user 1 of a fresh default dataset), then the
+    youBot executes the nut and wheel episodes in ``scene`` (a file, ``builtin:<name>`` or the
+    default mockup) and ``perturb`` seeded perturbations of it, the taught command ``command``
+    times and main1 ``main1`` times (recorded as episode MCAP files in ``record``).
+
+    Returns the report: ``summary`` (per primitive: attempted, successes, failure classes, goal
+    errors), ``runs`` (every verdict per scene), ``commands``, ``main1``, ``learned``. Bad input
+    raises ``ValueError`` naming the argument; a panic in Rust raises ``RuntimeError``.
+
+    >>> report = slhap.validate(perturb=1, seed=3)               # doctest: +SKIP
+    >>> assert all(s["successes"] == s["attempted"] for s in report["summary"])  # doctest: +SKIP
+    """
+    paths = [str(p) for p in (recordings or [])]
+    text = _native.validate_json(
+        paths, scene, user, int(perturb), int(seed), int(command), int(main1), None if record is None else str(record), source
+    )
+    return json.loads(text)
 
 
 def read_mcap(path: str | Path) -> dict[str, Any]:

@@ -1,6 +1,6 @@
 //! The errors of the relevance recommender: every one names the file entry, snapshot or value at fault.
 
-use crate::relevance::snapshot::SnapshotRef;
+use crate::relevance::snapshot_ref::SnapshotRef;
 
 /// Everything that can go wrong in `relevance`, each variant naming what was expected.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]

@@ -32,6 +32,7 @@ pub mod quantise;
 pub mod ranking;
 pub mod roles;
 pub mod snapshot;
+pub mod snapshot_ref;
 pub mod stages;
 #[cfg(test)]
 mod synthetic;

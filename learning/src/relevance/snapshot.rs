@@ -1,12 +1,12 @@
 //! Feature snapshots as the original teleoperation recorder named them, and reading frame poses from them.
 
 use std::collections::BTreeMap;
-use std::fmt;
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::relevance::error::{RelevanceError, Result};
+pub use crate::relevance::snapshot_ref::{Phase, SnapshotRef};
 
 /// One recorded state of the world: feature name to value, `None` (JSON null) for a lost marker.
 ///
@@ -61,53 +61,6 @@ impl Demonstration {
             return Err(RelevanceError::MismatchedSnapshots { starts: starts.len(), ends: ends.len() });
         }
         Ok(starts.into_iter().zip(ends).map(|(start, end)| Demonstration { start, end }).collect())
-    }
-}
-
-/// Which of a demonstration's two snapshots.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Phase {
-    /// The start snapshot.
-    Start,
-    /// The end snapshot.
-    End,
-}
-
-impl fmt::Display for Phase {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Phase::Start => "start",
-            Phase::End => "end",
-        })
-    }
-}
-
-/// Names a snapshot in error messages: a demonstration's, or the new state given for prediction.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SnapshotRef {
-    /// Snapshot `phase` of demonstration `index` (0-based, in the order given).
-    Demonstration {
-        /// Position of the demonstration in the input list.
-        index: usize,
-        /// Start or end.
-        phase: Phase,
-    },
-    /// The new state given to goal prediction or to a goal check.
-    Query {
-        /// Start (the new start state) or end (the state reached).
-        phase: Phase,
-    },
-}
-
-impl fmt::Display for SnapshotRef {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            SnapshotRef::Demonstration { index, phase } => {
-                write!(f, "demonstration {index}, {phase} snapshot")
-            }
-            SnapshotRef::Query { phase } => write!(f, "new {phase} snapshot"),
-        }
     }
 }
 

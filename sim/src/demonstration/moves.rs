@@ -453,7 +453,7 @@ fn set_up(
                     + Vector3::new(gauss(rng, TEACH_POS_SD / 2.0), gauss(rng, TEACH_POS_SD / 2.0), top + TIP_ABOVE_OBJECT),
                 orientation: Orientation::Axis(Unit::new_normalize(Vector3::new(0.0, 0.0, -1.0))),
             };
-            let seed_arm = [2.95, 1.5, -1.4, 3.0, 2.95];
+            let seed_arm = crate::robot::FORWARD;
             match solve_ik(&model, &target, &base, &seed_arm, &IkOptions { move_base: false, ..IkOptions::default() }) {
                 Ok(sol) => Some(Goal::Arm(sol.arm)),
                 Err(_) => None,

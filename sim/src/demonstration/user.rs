@@ -127,7 +127,7 @@ impl UserStyle {
 
 /// The seed of one demonstration of a dataset: the dataset seed, the plan and the 0-based user.
 pub fn demo_seed(seed: u64, plan: &str, user: usize) -> u64 {
-    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ crate::seed::label(plan) ^ ((user as u64 + 1) << 40)
+    crate::seed::demonstration(seed, plan, user)
 }
 
 /// The name of the 0-based user `index` of a dataset (`user 1`, ...).

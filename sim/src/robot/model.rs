@@ -193,3 +193,10 @@ impl YoubotModel {
 
 /// The candle configuration: the arm straight up (facts file section 2).
 pub const CANDLE: [f64; 5] = [2.9496, 1.1345, -2.5482, 1.7890, 2.9234];
+
+/// The forward-reaching posture: the arm over the front of the base, gripper down, the seed of
+/// the IK for grasps in front of the robot and the posture it travels in.
+pub const FORWARD: [f64; 5] = [2.95, 1.5, -1.4, 3.0, 2.95];
+
+/// The youBot's named postures, for commands and docs.
+pub const POSTURES: [(&str, [f64; 5]); 2] = [("candle", CANDLE), ("forward", FORWARD)];

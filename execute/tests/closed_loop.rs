@@ -1,0 +1,61 @@
+//! The closed loop through the library's one entry point: the youBot executes the primitives
+//! learned from identified demonstrations (no ground truth on the path) — the nut's PickUpNut,
+//! Screw, Unscrew, PutDownNut and the wheel's PickUpTire, Hang, Unhang, PutDownTire — in the
+//! default scene and in seeded perturbations of it (hub moved and turned, a box beside it),
+//! and the physics' predicates decide each one.
+
+use slhap_execute::validate::{ValidateSpec, validate};
+use slhap_sim::Scene;
+use slhap_sim::demonstration::DemoConfig;
+
+#[test]
+fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes() {
+    // One user of the default dataset (seed 1), written and read back as a user of the files would.
+    let dir = std::env::temp_dir().join(format!("slhap-execute-test-{}", std::process::id()));
+    slhap_recorder::generate_default(1, 1, &DemoConfig::default(), &dir, None, &slhap_sim::progress::quiet).unwrap();
+    let users = slhap_recorder::load_users_at(std::slice::from_ref(&dir)).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let scene = Scene::default_scene().unwrap();
+    let spec = ValidateSpec { perturb: 3, seed: 1, ..ValidateSpec::default() };
+    let report = validate(&scene, &users[0], &spec, &slhap_sim::progress::quiet).unwrap();
+    assert_eq!(report.scenes, 4);
+    // Learned from identified intervals, not from ground truth.
+    for l in &report.learned {
+        assert!(l.source.contains("identified"), "{}", l.source);
+    }
+    assert_eq!(report.runs.len(), 4);
+    // Scene 0 is the unperturbed mockup; the others really moved the hub.
+    assert_eq!(report.runs[0].perturbation.hub_shift, 0.0);
+    assert!(report.runs[1..].iter().any(|r| r.perturbation.hub_shift.abs() > 0.01));
+    for r in &report.runs {
+        for x in &r.results {
+            // Every primitive is judged by a named predicate; a failure carries its class.
+            assert!(!x.predicate.is_empty());
+            assert_eq!(x.success, x.failure.is_none(), "{x:?}");
+        }
+    }
+    // The unperturbed scene: all eight primitives succeed, the nut seated within 1 mm of the
+    // stud's axis (the predicate's own tolerance) and back on the table, the wheel hung on the
+    // hub's three studs and back on the table.
+    let first: Vec<bool> = report.runs[0].results.iter().map(|x| x.success).collect();
+    assert_eq!(first, vec![true; 8], "{:?}", report.runs[0]);
+    let names: Vec<&str> = report.summary.iter().map(|s| s.primitive.as_str()).collect();
+    assert_eq!(names, ["PickUpNut", "Screw", "Unscrew", "PutDownNut", "PickUpTire", "Hang", "Unhang", "PutDownTire"]);
+    for s in &report.summary {
+        assert!(s.attempted >= 1 && s.successes * 4 >= s.attempted * 3, "{}: {}/{}", s.primitive, s.successes, s.attempted);
+    }
+    // The report serialises for the command line's --json and for Python.
+    let json = serde_json::to_value(&report).unwrap();
+    assert_eq!(json["scenes"], 4);
+}
+
+#[test]
+fn a_scene_without_a_robot_is_refused_with_its_name() {
+    let scene = Scene::builtin("work_arena").unwrap();
+    let mut scene = scene;
+    scene.robot = None;
+    let user = slhap_sim::demonstration::UserRecordings { user: "nobody".into(), demos: Vec::new(), labels: Vec::new() };
+    let err = validate(&scene, &user, &ValidateSpec::default(), &slhap_sim::progress::quiet).err().expect("refused");
+    assert!(err.to_string().contains("no robot"), "{err}");
+    assert!(err.to_string().contains(&scene.name), "{err}");
+}
