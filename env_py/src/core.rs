@@ -5,10 +5,11 @@
 use crate::args::{EnvArgs, EnvKind, Physics, RewardType};
 use crate::error::EnvError;
 use crate::robot::{ACTION_DIM, Command, KinematicBot, RobotView, command, drive, view_of};
-use crate::task::{TaskStep, grasp_and_lift, grasp_point};
+use crate::task::TaskStep;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use slhap_execute::held_start::{grasp_point, place_holding};
 use slhap_sim::render::{Camera, Image, render};
 use slhap_sim::robot::{BasePose, YoubotModel};
 use slhap_sim::scene::ObjectKind;
@@ -272,7 +273,7 @@ impl EnvCore {
                     w.step_for(0.1);
                     if let Some(held) = &state.holding {
                         let id = w.id(held)?;
-                        grasp_and_lift(&mut w, id)?;
+                        place_holding(&mut w, id).map_err(|e| EnvError::Setup(e.to_string()))?;
                     }
                 }
                 w.check_finite()?;

@@ -1,4 +1,5 @@
-//! Episodes of an environment written with the recorder's [`EpisodeWriter`]: the state
+//! Episodes of an environment written with the one episode recorder of
+//! [`slhap_execute::episode`]: the state
 //! at every step (every object, every youBot link and the goal on `/tf`, the joints on
 //! `/youbot/joint_states`), so an episode replays by state, plus what the agent saw,
 //! did and got.
@@ -6,8 +7,9 @@
 use crate::core::EnvCore;
 use crate::error::EnvError;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use slhap_recorder::{AgentReward, EpisodeWriter, WriteStats};
-use slhap_sim::demonstration::{DemoMeta, JointStateSample, MocapFrame, NoiseParams, RecordKind, VisualShape, scene_visuals};
+use slhap_execute::episode::{EpisodeInfo, EpisodeRecording};
+use slhap_recorder::{AgentReward, WriteStats};
+use slhap_sim::demonstration::{JointStateSample, MocapFrame};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -50,7 +52,7 @@ pub fn state_of(core: &mut EnvCore, time: f64) -> Result<(Vec<String>, MocapFram
 
 /// Writes the episodes of one environment, one file each.
 pub struct EpisodeRecorder {
-    writer: Option<EpisodeWriter>,
+    episode: Option<EpisodeRecording>,
     frame_names: Vec<String>,
     dt_ns: u64,
     step: u64,
@@ -61,8 +63,8 @@ fn write_err(e: impl std::fmt::Display) -> EnvError {
 }
 
 impl EpisodeRecorder {
-    /// Starts `path` at the state right after `core`'s reset; `env_id` and `kwargs_json`
-    /// go into the metadata, with the seeds.
+    /// Starts recording to `path`: the metadata (env id, arguments, seeds), the scene and
+    /// the state and observation after reset.
     pub fn start(
         path: &Path,
         core: &mut EnvCore,
@@ -83,34 +85,20 @@ impl EpisodeRecorder {
             "action".to_string(),
             "base forward, base left, base yaw rate, arm joint 1-5 velocities, gripper; each in [-1, 1]".into(),
         );
-        let dt = core.dt();
-        let meta = DemoMeta {
-            kind: RecordKind::Episode,
+        let info = EpisodeInfo {
             plan: env_id.to_string(),
             steps: core.calls().to_vec(),
             user: "agent".into(),
-            user_style: BTreeMap::new(),
             seed: core.reset_seed().unwrap_or(core.episode_seed()),
-            noise: NoiseParams::none(1.0 / dt),
-            scene: scene.name.clone(),
+            rate_hz: 1.0 / core.dt(),
             generator: format!("slhap-env-py {}", env!("CARGO_PKG_VERSION")),
             extra,
+            rename_frame: Some(("hand".into(), GOAL_FRAME.into())),
         };
-        let visuals: Vec<VisualShape> = scene_visuals(&scene)
-            .into_iter()
-            .map(|mut v| {
-                if v.frame == "hand" {
-                    v.frame = GOAL_FRAME.into();
-                    v.id = v.id.replacen("hand", GOAL_FRAME, 1);
-                }
-                v
-            })
-            .filter(|v| frame_names.contains(&v.frame))
-            .collect();
-        let mut writer = EpisodeWriter::create_in_scene(path, &scene, &meta, &frame_names, &visuals).map_err(write_err)?;
-        writer.write_state(&frame, &joints).map_err(write_err)?;
-        writer.write_observation(0, 0.0, observation).map_err(write_err)?;
-        Ok(EpisodeRecorder { writer: Some(writer), frame_names, dt_ns: core.dt_nanos(), step: 0 })
+        let mut episode = EpisodeRecording::start(path, &scene, &info, &frame_names).map_err(write_err)?;
+        episode.state(&frame, &joints).map_err(write_err)?;
+        episode.observation(0, 0.0, observation).map_err(write_err)?;
+        Ok(EpisodeRecorder { episode: Some(episode), frame_names, dt_ns: core.dt_nanos(), step: 0 })
     }
 
     fn time(&self, step: u64) -> f64 {
@@ -133,22 +121,18 @@ impl EpisodeRecorder {
             return Err(EnvError::Setup("recording: the tracked frames changed during the episode".into()));
         }
         let step = self.step;
-        let w = self.writer.as_mut().ok_or_else(|| EnvError::NeedsReset("recording: the episode file is already finished".into()))?;
-        w.write_action(step, t0, action).map_err(write_err)?;
-        w.write_reward(&AgentReward { step, time: t1, reward, terminated, truncated }).map_err(write_err)?;
-        w.write_state(&frame, &joints).map_err(write_err)?;
-        w.write_observation(step + 1, t1, observation).map_err(write_err)?;
+        let e = self.episode.as_mut().ok_or_else(|| EnvError::NeedsReset("recording: the episode file is already finished".into()))?;
+        e.action(step, t0, action).map_err(write_err)?;
+        e.reward(&AgentReward { step, time: t1, reward, terminated, truncated }).map_err(write_err)?;
+        e.state(&frame, &joints).map_err(write_err)?;
+        e.observation(step + 1, t1, observation).map_err(write_err)?;
         self.step += 1;
         Ok(())
     }
 
     /// Finishes the file: complete if the episode ended, else partial with `reason`.
     pub fn finish(&mut self, partial_reason: Option<&str>) -> Result<Option<WriteStats>, EnvError> {
-        let Some(w) = self.writer.take() else { return Ok(None) };
-        let stats = match partial_reason {
-            None => w.finish(),
-            Some(r) => w.finish_partial(r),
-        };
-        stats.map(Some).map_err(write_err)
+        let Some(e) = self.episode.take() else { return Ok(None) };
+        e.finish(partial_reason).map(Some).map_err(write_err)
     }
 }

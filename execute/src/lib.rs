@@ -7,6 +7,7 @@
 //! - [`collision`]: the robot (and what it holds) against the scene, for the planners.
 //! - [`reach`]: inverse kinematics along gripper paths, with the base placed.
 //! - [`grasp`]: grasps of a nut and of the wheel's knob.
+//! - [`held_start`]: start states with an object in the hand, for the environments.
 //! - [`feasibility`]: the world-backed checks the learners' traits need, and perturbed scenes.
 //! - [`planning`]: planning an object's path with a learned TSR chain, as in Table 1.
 //! - [`table1`]: Table 1 of seed 000, the planner variants over seeded trials.
@@ -28,6 +29,7 @@ pub mod error;
 pub mod experiments;
 pub mod feasibility;
 pub mod grasp;
+pub mod held_start;
 pub mod initial_state;
 pub mod moves;
 pub mod planning;

@@ -11,11 +11,12 @@
 use crate::layout;
 use crate::read::{ReadError, ReadErrorKind, Recording, read_recording_bytes};
 use crate::time::{Stamp, nanos_to_seconds, seconds_to_nanos};
-use crate::write::{DemoHeader, DemoWriter, WriteError, WriteErrorKind, WriteSettings, WriteStats};
+use crate::write::{DemoHeader, DemoWriter, FileSink, WriteError, WriteErrorKind, WriteSettings, WriteStats};
 use mcap::MessageStream;
 use serde::{Deserialize, Serialize};
 use slhap_sim::demonstration::{JointStateSample, MocapFrame};
 use std::collections::BTreeMap;
+use std::io::{Seek, Write};
 use std::path::Path;
 
 /// Topic of the agent's observations: one `slhap.AgentObservation` per step (and one at reset).
@@ -149,8 +150,8 @@ struct RewardMsg {
 }
 
 /// A streaming writer of one episode: the recording's writer plus the agent topics.
-pub struct EpisodeWriter {
-    inner: DemoWriter,
+pub struct EpisodeWriter<W: Write + Seek = FileSink> {
+    inner: DemoWriter<W>,
     /// Channel ids of observation, action, reward.
     channels: [u16; 3],
     sequences: [u32; 3],
@@ -168,18 +169,12 @@ fn finite_all(what: &str, vs: &[f64]) -> Result<(), String> {
     }
 }
 
-impl EpisodeWriter {
+impl EpisodeWriter<FileSink> {
     /// Starts `path` (written as `path.part` until finished). `header.meta.kind` should be
     /// [`slhap_sim::demonstration::RecordKind::Episode`].
     pub fn create(path: impl AsRef<Path>, header: &DemoHeader<'_>) -> Result<EpisodeWriter, WriteError> {
         let settings = WriteSettings { chunk_size: EPISODE_CHUNK_SIZE, ..WriteSettings::default() };
-        let mut inner = DemoWriter::create_with(path, header, &settings)?;
-        let channels = [
-            inner.add_json_channel(TOPIC_OBSERVATION, SCHEMA_OBSERVATION, &json_schema_observation())?,
-            inner.add_json_channel(TOPIC_ACTION, SCHEMA_ACTION, &json_schema_action())?,
-            inner.add_json_channel(TOPIC_REWARD, SCHEMA_REWARD, &json_schema_reward())?,
-        ];
-        Ok(EpisodeWriter { inner, channels, sequences: [0; 3], buf: Vec::with_capacity(4096) })
+        EpisodeWriter::with(DemoWriter::create_with(path, header, &settings)?)
     }
 
     /// Starts `path` for an episode in `scene`, with the scene file and its URDF attached.
@@ -194,6 +189,39 @@ impl EpisodeWriter {
         let urdf_file = scene.urdf_attachment();
         let header = DemoHeader { meta, frame_names, visuals, scene_file: &scene_file, urdf_file: urdf_file.as_ref() };
         EpisodeWriter::create(path, &header)
+    }
+
+    /// Finishes the file as complete (the episode ended) and renames it into place.
+    pub fn finish(self) -> Result<WriteStats, WriteError> {
+        self.inner.finish()
+    }
+
+    /// Finishes the file as partial (closed before the episode ended), with `reason`.
+    pub fn finish_partial(self, reason: &str) -> Result<WriteStats, WriteError> {
+        self.inner.finish_partial(reason)
+    }
+}
+
+impl<W: Write + Seek> EpisodeWriter<W> {
+    /// Starts an episode on any `Write + Seek` destination (e.g. a `Cursor<Vec<u8>>` in a
+    /// test); `label` names it in errors.
+    pub fn on(sink: W, label: &Path, header: &DemoHeader<'_>) -> Result<EpisodeWriter<W>, WriteError> {
+        let settings = WriteSettings { chunk_size: EPISODE_CHUNK_SIZE, ..WriteSettings::default() };
+        EpisodeWriter::with(DemoWriter::on(sink, label, header, &settings)?)
+    }
+
+    /// Finishes the episode as complete; its statistics and the destination.
+    pub fn finish_into(self) -> Result<(WriteStats, W), WriteError> {
+        self.inner.finish_into()
+    }
+
+    fn with(mut inner: DemoWriter<W>) -> Result<EpisodeWriter<W>, WriteError> {
+        let channels = [
+            inner.add_json_channel(TOPIC_OBSERVATION, SCHEMA_OBSERVATION, &json_schema_observation())?,
+            inner.add_json_channel(TOPIC_ACTION, SCHEMA_ACTION, &json_schema_action())?,
+            inner.add_json_channel(TOPIC_REWARD, SCHEMA_REWARD, &json_schema_reward())?,
+        ];
+        Ok(EpisodeWriter { inner, channels, sequences: [0; 3], buf: Vec::with_capacity(4096) })
     }
 
     fn bad(&self, record: String, problem: impl ToString) -> WriteError {
@@ -262,16 +290,6 @@ impl EpisodeWriter {
     /// The file this writer produces.
     pub fn path(&self) -> &Path {
         self.inner.path()
-    }
-
-    /// Finishes the file as complete (the episode ended) and renames it into place.
-    pub fn finish(self) -> Result<WriteStats, WriteError> {
-        self.inner.finish()
-    }
-
-    /// Finishes the file as partial (closed before the episode ended), with `reason`.
-    pub fn finish_partial(self, reason: &str) -> Result<WriteStats, WriteError> {
-        self.inner.finish_partial(reason)
     }
 }
 

@@ -25,6 +25,6 @@ pub use read::{ReadError, ReadErrorKind, Recording, read_demonstration, read_rec
 pub use recover::{RecoveredFile, RecoveryReport, recover_bytes, recover_file};
 pub use snapshot_import::{ImportError, ImportReport, Lost, MissingValue, SnapshotJson, import_snapshot_files, import_snapshots};
 pub use write::{
-    DemoHeader, DemoWriter, WriteError, WriteErrorKind, WriteSettings, WriteStats, temporary_path, write_demonstration,
-    write_demonstration_with, write_partial_demonstration,
+    DemoHeader, DemoWriter, FileSink, WriteError, WriteErrorKind, WriteSettings, WriteStats, temporary_path, write_demonstration,
+    write_demonstration_to, write_demonstration_with, write_partial_demonstration,
 };

@@ -20,7 +20,7 @@ use slhap_sim::demonstration::{
 use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::fs::File;
-use std::io::BufWriter;
+use std::io::{BufWriter, Seek, Write};
 use std::path::{Path, PathBuf};
 
 /// Something that went wrong while writing `file`.
@@ -143,10 +143,9 @@ pub fn temporary_path(target: &Path) -> Option<PathBuf> {
 /// Dropped without `finish`/`finish_partial` (a panic, an error path), the temporary file
 /// stays under its `.part` name as a valid MCAP without a `slhap.recording` record: the
 /// reader reports it as [`RecordingStatus::Unfinished`].
-pub struct DemoWriter {
-    target: PathBuf,
-    temp: PathBuf,
-    w: mcap::Writer<BufWriter<File>>,
+pub struct DemoWriter<W: Write + Seek = FileSink> {
+    label: PathBuf,
+    w: mcap::Writer<W>,
     channels: [u16; 7],
     sequences: [u32; 7],
     tf: TfEncoder,
@@ -166,7 +165,53 @@ fn protobuf_schema<T: Encode>(topic: &str) -> Result<foxglove::Schema, WriteErro
     })
 }
 
-impl DemoWriter {
+/// The default destination of a writer: a file written under its temporary name
+/// ([`temporary_path`]) and renamed into place when finished, so a reader never sees a
+/// half-written file under the final name.
+pub struct FileSink {
+    file: BufWriter<File>,
+    temp: PathBuf,
+    target: PathBuf,
+}
+
+impl FileSink {
+    /// Creates the temporary file of `target`.
+    pub fn create(target: &Path) -> Result<FileSink, WriteError> {
+        let fail = |kind: WriteErrorKind| WriteError { file: target.to_path_buf(), kind };
+        let temp = temporary_path(target)
+            .ok_or_else(|| fail(WriteErrorKind::BadRecord { record: "path".into(), problem: "has no file name".into() }))?;
+        let file = File::create(&temp).map_err(|e| fail(e.into()))?;
+        Ok(FileSink { file: BufWriter::with_capacity(256 * 1024, file), temp, target: target.to_path_buf() })
+    }
+
+    /// Flushes, syncs and renames the file into place; its size in bytes.
+    fn close(self) -> Result<u64, WriteError> {
+        let target = self.target;
+        let fail = |kind: WriteErrorKind| WriteError { file: target.clone(), kind };
+        let file = self.file.into_inner().map_err(|e| fail(e.into_error().into()))?;
+        file.sync_all().map_err(|e| fail(e.into()))?;
+        drop(file);
+        std::fs::rename(&self.temp, &target).map_err(|e| fail(e.into()))?;
+        Ok(std::fs::metadata(&target).map_err(|e| fail(e.into()))?.len())
+    }
+}
+
+impl Write for FileSink {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file.write(buf)
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush()
+    }
+}
+
+impl Seek for FileSink {
+    fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
+        self.file.seek(pos)
+    }
+}
+
+impl DemoWriter<FileSink> {
     /// Starts `path` (written as `path.part` until finished) with default settings.
     pub fn create(path: impl AsRef<Path>, header: &DemoHeader<'_>) -> Result<DemoWriter, WriteError> {
         DemoWriter::create_with(path, header, &WriteSettings::default())
@@ -175,12 +220,41 @@ impl DemoWriter {
     /// Starts `path` with the given chunking and compression settings.
     pub fn create_with(path: impl AsRef<Path>, header: &DemoHeader<'_>, settings: &WriteSettings) -> Result<DemoWriter, WriteError> {
         let target = path.as_ref().to_path_buf();
-        DemoWriter::open(&target, header, settings).map_err(|kind| WriteError { file: target, kind })
+        let sink = FileSink::create(&target)?;
+        DemoWriter::on(sink, &target, header, settings)
     }
 
-    fn open(target: &Path, header: &DemoHeader<'_>, settings: &WriteSettings) -> Result<DemoWriter, WriteErrorKind> {
-        let temp = temporary_path(target)
-            .ok_or_else(|| WriteErrorKind::BadRecord { record: "path".into(), problem: "has no file name".into() })?;
+    /// Finishes the file as complete and renames it into place.
+    pub fn finish(self) -> Result<WriteStats, WriteError> {
+        let (mut stats, sink) = self.finish_as(RecordingStatus::Complete)?;
+        stats.bytes = sink.close()?;
+        Ok(stats)
+    }
+
+    /// Finishes the file with what has been written so far, marked partial with `reason`
+    /// in the `slhap.recording` metadata (for Ctrl-C), and renames it into place.
+    pub fn finish_partial(self, reason: &str) -> Result<WriteStats, WriteError> {
+        let (mut stats, sink) = self.finish_as(RecordingStatus::Partial { reason: reason.to_string() })?;
+        stats.bytes = sink.close()?;
+        Ok(stats)
+    }
+}
+
+impl<W: Write + Seek> DemoWriter<W> {
+    /// Starts a recording on any `Write + Seek` destination (e.g. a `Cursor<Vec<u8>>` in
+    /// memory); `label` names it in errors and in [`WriteStats::path`].
+    pub fn on(sink: W, label: &Path, header: &DemoHeader<'_>, settings: &WriteSettings) -> Result<DemoWriter<W>, WriteError> {
+        DemoWriter::open(sink, label, header, settings).map_err(|kind| WriteError { file: label.to_path_buf(), kind })
+    }
+
+    /// Finishes the recording as complete; its statistics and the destination.
+    pub fn finish_into(self) -> Result<(WriteStats, W), WriteError> {
+        let (mut stats, mut sink) = self.finish_as(RecordingStatus::Complete)?;
+        stats.bytes = sink.stream_position().map_err(|e| WriteError { file: stats.path.clone(), kind: e.into() })?;
+        Ok((stats, sink))
+    }
+
+    fn open(sink: W, label: &Path, header: &DemoHeader<'_>, settings: &WriteSettings) -> Result<DemoWriter<W>, WriteErrorKind> {
         let metadata = demo_metadata(header.meta, header.frame_names, &header.scene_file.0, header.urdf_file.map(|u| u.0.as_str()))
             .map_err(|problem| WriteErrorKind::BadRecord { record: "metadata".into(), problem })?;
         for (i, a) in header.frame_names.iter().enumerate() {
@@ -197,7 +271,7 @@ impl DemoWriter {
             // This writer closes chunks itself (see `emit`), so it can flush each one.
             .chunk_size(None)
             .library(format!("slhap-recorder/{} {}", env!("CARGO_PKG_VERSION"), mcap::LIBRARY_IDENTIFIER));
-        let mut w = options.create(BufWriter::with_capacity(256 * 1024, File::create(&temp)?))?;
+        let mut w = options.create(sink)?;
         for (file, media_type) in [(Some(header.scene_file), layout::MEDIA_TYPE_SCENE), (header.urdf_file, layout::MEDIA_TYPE_URDF)] {
             if let Some((name, text)) = file.filter(|f| !f.0.is_empty()) {
                 w.attach(&Attachment {
@@ -234,8 +308,7 @@ impl DemoWriter {
             channels[i] = w.add_channel(schema_id, spec.topic, spec.message_encoding, &BTreeMap::new())?;
         }
         Ok(DemoWriter {
-            target: target.to_path_buf(),
-            temp,
+            label: label.to_path_buf(),
             w,
             channels,
             sequences: [0; 7],
@@ -250,9 +323,9 @@ impl DemoWriter {
         })
     }
 
-    /// The file this writer will produce.
+    /// The file this writer will produce (or the label of its destination).
     pub fn path(&self) -> &Path {
-        &self.target
+        &self.label
     }
 
     /// Messages written so far, per topic.
@@ -261,7 +334,7 @@ impl DemoWriter {
     }
 
     fn err(&self, kind: WriteErrorKind) -> WriteError {
-        WriteError { file: self.target.clone(), kind }
+        WriteError { file: self.label.clone(), kind }
     }
 
     fn bad(&self, record: String, problem: impl ToString) -> WriteError {
@@ -409,18 +482,7 @@ impl DemoWriter {
         Ok(())
     }
 
-    /// Finishes the file as complete and renames it into place.
-    pub fn finish(self) -> Result<WriteStats, WriteError> {
-        self.finish_as(RecordingStatus::Complete)
-    }
-
-    /// Finishes the file with what has been written so far, marked partial with `reason`
-    /// in the `slhap.recording` metadata (for Ctrl-C), and renames it into place.
-    pub fn finish_partial(self, reason: &str) -> Result<WriteStats, WriteError> {
-        self.finish_as(RecordingStatus::Partial { reason: reason.to_string() })
-    }
-
-    fn finish_as(mut self, status: RecordingStatus) -> Result<WriteStats, WriteError> {
+    fn finish_as(mut self, status: RecordingStatus) -> Result<(WriteStats, W), WriteError> {
         if !self.scene_written {
             // No frame came: the scene goes at the earliest time of the recording.
             let t = self.bounds.map_or(0, |(a, _)| a);
@@ -431,24 +493,20 @@ impl DemoWriter {
             return Err(self.err(e.into()));
         }
         let summary = self.w.finish().map_err(|e| self.err(e.into()))?;
-        let (target, temp, counts, bounds) = (self.target, self.temp, self.counts, self.bounds);
-        let fail = |kind: WriteErrorKind| WriteError { file: target.clone(), kind };
-        let file = self.w.into_inner().into_inner().map_err(|e| fail(e.into_error().into()))?;
-        file.sync_all().map_err(|e| fail(e.into()))?;
-        drop(file);
-        std::fs::rename(&temp, &target).map_err(|e| fail(e.into()))?;
-        let bytes = std::fs::metadata(&target).map_err(|e| fail(e.into()))?.len();
+        let (label, counts, bounds) = (self.label, self.counts, self.bounds);
+        let sink = self.w.into_inner();
         let (a, b) = bounds.unwrap_or((0, 0));
-        Ok(WriteStats {
-            path: target.clone(),
-            bytes,
+        let stats = WriteStats {
+            path: label,
+            bytes: 0,
             messages: summary.stats.map_or(0, |s| s.message_count),
             chunks: summary.chunk_indexes.len(),
             counts,
             start_time: nanos_to_seconds(a),
             end_time: nanos_to_seconds(b),
             status,
-        })
+        };
+        Ok((stats, sink))
     }
 }
 
@@ -472,8 +530,16 @@ pub fn write_partial_demonstration(path: impl AsRef<Path>, demo: &Demonstration,
     w.finish_partial(reason)
 }
 
+/// Writes a whole demonstration to any `Write + Seek` destination (e.g. memory); the
+/// statistics and the destination back. `label` names it in errors.
+pub fn write_demonstration_to<W: Write + Seek>(sink: W, label: &Path, demo: &Demonstration) -> Result<(WriteStats, W), WriteError> {
+    let mut w = DemoWriter::on(sink, label, &DemoHeader::of(demo), &WriteSettings::default())?;
+    write_messages(&mut w, demo)?;
+    w.finish_into()
+}
+
 /// Writes every message of `demo`, all topics merged in time order.
-fn write_messages(w: &mut DemoWriter, demo: &Demonstration) -> Result<(), WriteError> {
+fn write_messages<W: Write + Seek>(w: &mut DemoWriter<W>, demo: &Demonstration) -> Result<(), WriteError> {
     // A merge of the five time-ordered lists: each list keeps its own order even if it is
     // not sorted, and ties go to the list named first.
     let lens = [demo.frames.len(), demo.narration.len(), demo.ground_truth.len(), demo.joint_states.len(), demo.snapshots.len()];

@@ -8,7 +8,7 @@ use nalgebra::Isometry3;
 use slhap_recorder::sample::sample_demonstration;
 use slhap_recorder::{
     DemoHeader, DemoWriter, ReadErrorKind, RecordingStatus, TopicCounts, WriteSettings, layout, read_recording, read_recording_bytes,
-    recover_bytes, temporary_path, write_demonstration, write_demonstration_with, write_partial_demonstration,
+    recover_bytes, temporary_path, write_demonstration, write_demonstration_to, write_demonstration_with, write_partial_demonstration,
 };
 use slhap_sim::demonstration::{MocapFrame, Utterance};
 use std::io::Cursor;
@@ -40,6 +40,20 @@ fn write_then_read_gives_back_the_same_demonstration() {
             assert!(stats.chunks > 5, "{} chunks", stats.chunks);
         }
     }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_recording_written_to_memory_has_the_bytes_of_the_file() {
+    let dir = common::scratch_dir("memory");
+    let demo = sample_demonstration(5, 400);
+    let path = dir.join("file.mcap");
+    let on_disk = write_demonstration(&path, &demo).unwrap();
+    let (stats, sink) = write_demonstration_to(Cursor::new(Vec::new()), std::path::Path::new("memory"), &demo).unwrap();
+    let bytes = sink.into_inner();
+    assert_eq!(bytes, std::fs::read(&path).unwrap());
+    assert_eq!((stats.bytes, stats.messages, stats.counts), (on_disk.bytes, on_disk.messages, on_disk.counts));
+    assert_eq!(read_recording_bytes("memory", &bytes).unwrap().demonstration, demo);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -18,9 +18,6 @@ pub struct GenerateArgs {
     /// Number of synthetic users.
     #[arg(long, default_value_t = 9)]
     users: usize,
-    /// Seed of the whole dataset.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
     /// Output folder (one file per user and plan).
     #[arg(long)]
     out: PathBuf,
@@ -29,9 +26,9 @@ pub struct GenerateArgs {
     scene: Option<String>,
     #[command(flatten)]
     noise: NoiseArgs,
-    /// Print JSON.
-    #[arg(long)]
-    json: bool,
+    /// Seed of the whole dataset, and JSON output.
+    #[command(flatten)]
+    common: crate::args::Common,
 }
 
 /// Runs `slhap generate`.
@@ -46,11 +43,11 @@ pub fn run(a: GenerateArgs) -> anyhow::Result<()> {
         p.check(&scene).map_err(|e| UsageError(e.to_string()))?;
     }
     let config = DemoConfig { noise: a.noise.params()?, ..DemoConfig::default() };
-    let bar = crate::progress::Bar::new(!a.json);
+    let bar = crate::progress::Bar::new(!a.common.json);
     let stop = crate::interrupt::flag();
-    let ds = slhap_recorder::generate(&scene, &plans, a.users, a.seed, &config, &a.out, Some(&stop), &|p| bar.report(p))?;
+    let ds = slhap_recorder::generate(&scene, &plans, a.users, a.common.seed, &config, &a.out, Some(&stop), &|p| bar.report(p))?;
     drop(bar);
-    print_dataset(&ds, a.json)
+    print_dataset(&ds, a.common.json)
 }
 
 /// Arguments of `slhap generate-moves`.
