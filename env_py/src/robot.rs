@@ -1,7 +1,8 @@
 //! The action of every environment (base velocity, arm joint velocities,
 //! gripper, each in [-1, 1]) scaled to the youBot's real limits, and the two
 //! ways it moves the robot: on the kinematic model, or through the youBot's
-//! motors in the Rapier world.
+//! motors in the Rapier world (`slhap_execute::drive::drive_velocity`, the one driving
+//! stack).
 
 use nalgebra::Isometry3;
 use slhap_sim::World;
@@ -13,16 +14,7 @@ pub const ACTION_DIM: usize = 9;
 /// Finger speed of the real gripper (m/s), as the sim's motor reference moves.
 pub const FINGER_SPEED: f64 = 0.1;
 
-/// An action in SI units.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Command {
-    /// Base velocity in its own frame: forward (m/s), left (m/s), yaw rate (rad/s).
-    pub base: [f64; 3],
-    /// Arm joint velocities (rad/s).
-    pub arm: [f64; 5],
-    /// Finger target opening (m per finger).
-    pub finger: f64,
-}
+pub use slhap_execute::drive::VelocityCommand as Command;
 
 /// Scales a checked action in [-1, 1] (values outside are clipped) to the limits.
 pub fn command(model: &YoubotModel, action: &[f32]) -> Command {
@@ -117,34 +109,7 @@ impl KinematicBot {
     }
 }
 
-/// Drives the youBot of `world` under `cmd` for `frame_skip` physics steps:
-/// the base velocity command (ramped by the sim), the arm reference
-/// integrated from the joint velocities within the limits (velocity
-/// feed-forward where not at a limit), the finger target.
-pub fn drive(world: &mut World, cmd: &Command, frame_skip: u32) {
-    let dt = world.dt();
-    let Some(bot) = world.youbot_mut() else { return };
-    bot.set_base_velocity(cmd.base[0], cmd.base[1], cmd.base[2]);
-    bot.set_gripper(cmd.finger);
-    for _ in 0..frame_skip {
-        if let Some(bot) = world.youbot_mut() {
-            let mut q = bot.arm_reference();
-            for (qi, vi) in q.iter_mut().zip(cmd.arm) {
-                *qi += vi * dt;
-            }
-            let mut clamped = q;
-            bot.model.clamp_arm(&mut clamped);
-            let mut qd = cmd.arm;
-            for i in 0..5 {
-                if clamped[i] != q[i] {
-                    qd[i] = 0.0;
-                }
-            }
-            bot.set_arm_reference(&clamped, &qd);
-        }
-        world.step();
-    }
-}
+pub use slhap_execute::drive::drive_velocity as drive;
 
 /// The youBot's state in `world` (None without a robot).
 pub fn view_of(world: &World) -> Option<RobotView> {

@@ -1,7 +1,9 @@
 //! Driving the youBot in the World: straight joint-space moves (base and arm together on one
 //! minimum-jerk profile, so the executed motion is the checked straight line), joint paths
 //! tracked sample by sample with velocity feed-forward, and collision-checked transitions
-//! (RRT-Connect in the 8-D base + arm space when the straight move collides).
+//! (RRT-Connect in the 8-D base + arm space when the straight move collides); base and arm
+//! moves to a target (the move goals); and velocity commands held for a number of physics
+//! steps (the agents' actions in the Gymnasium environments).
 
 use crate::collision::{ClearanceKeeping, Config, RobotChecker};
 use crate::verdict::{Failure, FailureClass};
@@ -217,4 +219,44 @@ pub fn drive_arm(world: &mut World, q: &[f64; 5]) -> crate::Result<()> {
     let d = (0..5).map(|i| (q[i] - bot.state().arm[i]).abs()).fold(0.0, f64::max);
     bot.move_arm_to(q, d.max(1.0));
     wait_idle(world)
+}
+
+/// A velocity command in SI units: an agent's action, applied for a number of physics steps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VelocityCommand {
+    /// Base velocity in its own frame: forward (m/s), left (m/s), yaw rate (rad/s).
+    pub base: [f64; 3],
+    /// Arm joint velocities (rad/s).
+    pub arm: [f64; 5],
+    /// Finger target opening (m per finger).
+    pub finger: f64,
+}
+
+/// Drives the youBot of `world` under `cmd` for `frame_skip` physics steps:
+/// the base velocity command (ramped by the sim), the arm reference
+/// integrated from the joint velocities within the limits (velocity
+/// feed-forward where not at a limit), the finger target.
+pub fn drive_velocity(world: &mut World, cmd: &VelocityCommand, frame_skip: u32) {
+    let dt = world.dt();
+    let Some(bot) = world.youbot_mut() else { return };
+    bot.set_base_velocity(cmd.base[0], cmd.base[1], cmd.base[2]);
+    bot.set_gripper(cmd.finger);
+    for _ in 0..frame_skip {
+        if let Some(bot) = world.youbot_mut() {
+            let mut q = bot.arm_reference();
+            for (qi, vi) in q.iter_mut().zip(cmd.arm) {
+                *qi += vi * dt;
+            }
+            let mut clamped = q;
+            bot.model.clamp_arm(&mut clamped);
+            let mut qd = cmd.arm;
+            for i in 0..5 {
+                if clamped[i] != q[i] {
+                    qd[i] = 0.0;
+                }
+            }
+            bot.set_arm_reference(&clamped, &qd);
+        }
+        world.step();
+    }
 }
