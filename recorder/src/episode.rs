@@ -320,7 +320,7 @@ pub fn read_episode_bytes(label: &str, bytes: &[u8]) -> Result<Episode, ReadErro
     let fail = |kind: ReadErrorKind| ReadError { file: label.to_string(), kind };
     let mut episode = Episode { recording, observations: Vec::new(), actions: Vec::new(), rewards: Vec::new() };
     let mut seen = [false; 3];
-    for message in MessageStream::new(bytes).map_err(|e| fail(e.into()))? {
+    for message in MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into()).map_err(|e| fail(e.into()))? {
         let m = message.map_err(|e| fail(e.into()))?;
         let topic = m.channel.topic.as_str();
         let slot = match topic {

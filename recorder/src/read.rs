@@ -383,7 +383,9 @@ fn read_inner(bytes: &[u8]) -> Result<Recording, ReadErrorKind> {
         attachments.push(mcap::read::attachment(bytes, index)?);
     }
     let mut asm = Assembler::new(record);
-    for message in MessageStream::new(bytes)? {
+    // Every chunk's CRC is checked: a flipped byte that still decompresses is refused, as
+    // Python's `make_reader(validate_crcs=True)` refuses it (`inspect` then recovers).
+    for message in MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into())? {
         let m = message?;
         asm.add(&m.channel.topic, m.log_time, &m.data)?;
     }

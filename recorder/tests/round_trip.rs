@@ -284,3 +284,28 @@ fn files_of_another_layout_are_refused_with_what_is_missing() {
     assert!(err(b"plain text, not MCAP".to_vec()).starts_with("other.mcap: MCAP error"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn a_byte_flipped_in_a_chunk_is_refused_by_its_crc() {
+    // Issue 16, item 7: chunk CRCs are checked on every read.
+    let demo = sample_demonstration(9, 800);
+    let (_, sink) = write_demonstration_to(Cursor::new(Vec::new()), std::path::Path::new("memory"), &demo).unwrap();
+    let bytes = sink.into_inner();
+    let (mut refused, mut crc) = (0, 0);
+    // Flip one byte at a time across the first half of the file (chunks come first).
+    for k in 1..40 {
+        let at = bytes.len() / 2 * k / 40;
+        let mut b = bytes.clone();
+        b[at] ^= 0x5a;
+        match read_recording_bytes("flipped", &b) {
+            Err(e) => {
+                refused += 1;
+                crc += e.to_string().to_lowercase().contains("crc") as usize;
+            }
+            // A flip outside any message (e.g. in a record's padding) may change nothing.
+            Ok(r) => assert_eq!(r.demonstration, demo, "a flip at byte {at} was read as different data"),
+        }
+    }
+    assert!(refused >= 30, "{refused} of 39 flips refused");
+    assert!(crc >= 1, "no flip was refused by a CRC");
+}

@@ -208,3 +208,31 @@ fn narration_is_concurrent_and_the_tracker_fails_at_its_rates() {
     assert!((0.0014..=0.0026).contains(&outlier_rate), "{outlier_rate}");
     assert!((0.005..0.015).contains(&(dropped / expected_frames)));
 }
+
+#[test]
+fn a_stop_mid_motion_is_reported_as_a_stop_not_as_a_failed_primitive() {
+    // Issue 16, item 9: Ctrl-C sets the flag while a motion is under way; whatever the cut
+    // motion leaves undone must come back as `Stopped`, never as a demonstration failure.
+    let scene = Scene::default_scene().unwrap();
+    let plan = Plan::builtin("main1").unwrap();
+    let cfg = DemoConfig::default();
+    for delay_ms in [15u64, 40, 80, 130, 200, 280] {
+        let flag = std::sync::atomic::AtomicBool::new(false);
+        let out = std::thread::scope(|s| {
+            s.spawn(|| {
+                std::thread::sleep(std::time::Duration::from_millis(delay_ms));
+                flag.store(true, std::sync::atomic::Ordering::Relaxed);
+            });
+            demonstrate(&scene, &plan, &UserStyle::draw(4, 0), "user 1", 4, &cfg, Some(&flag))
+        });
+        match out {
+            Err(DemoError::Stopped(partial)) => {
+                // Only completed primitives are in the ground truth, each before the stop.
+                assert!(partial.ground_truth.len() < plan.steps.len());
+                assert!(partial.ground_truth.iter().all(|g| g.end <= partial.duration() + 1e-9));
+            }
+            Ok(d) => assert_eq!(d.ground_truth.len(), plan.steps.len()),
+            Err(e) => panic!("stopped after {delay_ms} ms: reported as {e}"),
+        }
+    }
+}

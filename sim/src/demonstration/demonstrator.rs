@@ -351,6 +351,18 @@ pub fn demonstrate(
     run.hold(t0)?;
     let mut spans = Vec::new();
     let mut timings = Vec::new();
+    // A stop (Ctrl-C) cuts the motion in progress short; whatever then fails in the cut
+    // primitive is the stop's doing, not a failed demonstration: the primitive is left out
+    // and the demonstration ends as stopped.
+    macro_rules! unless_stopped {
+        ($e:expr) => {
+            match $e {
+                Ok(v) => v,
+                Err(_) if run.stopped => break,
+                Err(e) => return Err(e.into()),
+            }
+        };
+    }
     for (i, call) in plan.steps.iter().enumerate() {
         if run.stopped {
             break;
@@ -358,19 +370,22 @@ pub fn demonstrate(
         let step = i + 1;
         run.varied = Variations::default();
         let transition_start = run.world.time();
-        let (core_start_pose, plan_transition) = approach_pose(&mut run, call)?;
-        false_start(&mut run, call)?;
+        let (core_start_pose, plan_transition) = unless_stopped!(approach_pose(&mut run, call));
+        unless_stopped!(false_start(&mut run, call));
         // The transition.
-        let from = run.world.hand_pose()?;
+        let from = unless_stopped!(run.world.hand_pose());
         let dist = (core_start_pose.translation.vector - from.translation.vector).norm();
         let duration = run.dur(0.5 + 1.1 * dist);
         let route = if plan_transition { bowed_route(&mut run, &from, &core_start_pose, dist) } else { Route::Straight };
-        run.move_to(core_start_pose, duration, route)?;
+        unless_stopped!(run.move_to(core_start_pose, duration, route));
         let core_start = run.world.time();
         let p1 = run.pause();
-        run.idle(p1)?;
-        let core = perform_core(&mut run, step, call)?;
+        unless_stopped!(run.idle(p1));
+        let core = unless_stopped!(perform_core(&mut run, step, call));
         let core_end = run.world.time();
+        if run.stopped {
+            break;
+        }
         verify(&run, step, call, core.corrections)?;
         run.state.apply(scene, step, call).map_err(|error| PlanError::Precondition { plan: plan.name.clone(), error })?;
         let p2 = run.pause();

@@ -24,8 +24,9 @@ impl Scene {
     /// read from the same folder.
     pub fn load(path: &Path) -> Result<Scene, SceneError> {
         let file = path.display().to_string();
-        let text =
-            std::fs::read_to_string(path).map_err(|e| SceneError::new(&file, None, "", format!("cannot read the scene file: {e}")))?;
+        // A FIFO or a device named as the scene is refused before reading, as is a file over
+        // the size limit.
+        let text = super::source::read_regular(path, "the scene file").map_err(|e| SceneError::new(&file, None, "", e))?;
         let dir = match path.parent() {
             Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
             _ => PathBuf::from("."),
