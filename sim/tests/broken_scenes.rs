@@ -25,6 +25,13 @@ const CASES: &[(&str, Option<usize>, &[&str])] = &[
     ("urdf_mesh_package.toml", Some(3), &["mesh_package.urdf", "package://", "inside the scene's folder"]),
     ("urdf_outside_folder.toml", Some(4), &["robot.urdf", "leaves the scene's folder"]),
     ("urdf_absolute_path.toml", Some(4), &["robot.urdf", "is absolute"]),
+    // Issue 16, items 2, 3 and 11: implausible values that once passed `scene check` and
+    // then panicked in the physics.
+    ("huge_size.toml", Some(11), &["object[1].size[1]", "from 0.000001 to 10000", "100000000000000000000"]),
+    ("large_size.toml", Some(11), &["object[1].size[1]", "10000000000"]),
+    ("tiny_size.toml", Some(11), &["object[1].size[1]", "0.000001"]),
+    ("far_pose.toml", Some(10), &["object[1].pose.xyz[0]", "within 1000 m", "1000000"]),
+    ("arm_outside_limits.toml", Some(6), &["robot.arm[1]", "100 rad", "arm_joint_2", "youbot.urdf"]),
 ];
 
 #[test]

@@ -18,6 +18,12 @@ const OVERLAP_TOLERANCE: f64 = 1e-4;
 /// Default Coulomb friction of object surfaces (the facts file's
 /// measurements used 0.5).
 pub const DEFAULT_FRICTION: f64 = 0.5;
+/// The smallest size or mass a scene may give (m or kg).
+pub const MIN_MAGNITUDE: f64 = 1e-6;
+/// The largest size or mass a scene may give (m or kg).
+pub const MAX_MAGNITUDE: f64 = 1e4;
+/// The largest coordinate of a pose (m).
+pub const MAX_POSITION: f64 = 1e3;
 
 impl Scene {
     /// Loads and validates the scene file at `path`; files it references are
@@ -88,7 +94,18 @@ impl Ctx<'_> {
 
     fn positive(&self, path: &FieldPath, v: f64) -> Result<f64, SceneError> {
         self.finite(path, v)?;
-        if v > 0.0 { Ok(v) } else { Err(self.err(path, format!("expected a positive number, got {v}"))) }
+        if v <= 0.0 {
+            return Err(self.err(path, format!("expected a positive number, got {v}")));
+        }
+        // Plausibility: a tabletop scene in a millimetre world. Beyond these the physics
+        // breaks (parry panics on sizes of 1e20, the solver produces NaN at 1e10).
+        if !(MIN_MAGNITUDE..=MAX_MAGNITUDE).contains(&v) {
+            return Err(self.err(
+                path,
+                format!("expected a size or mass from {MIN_MAGNITUDE} to {MAX_MAGNITUDE} (m or kg: a tabletop scene), got {v}"),
+            ));
+        }
+        Ok(v)
     }
 
     fn non_negative(&self, path: &FieldPath, v: f64) -> Result<f64, SceneError> {
@@ -99,6 +116,11 @@ impl Ctx<'_> {
     fn pose(&self, path: &FieldPath, p: &PoseFile) -> Result<Isometry3<f64>, SceneError> {
         for (i, v) in p.xyz.iter().enumerate() {
             self.finite(&path.key("xyz").index(i), *v)?;
+            if v.abs() > MAX_POSITION {
+                return Err(
+                    self.err(&path.key("xyz").index(i), format!("expected a position within {MAX_POSITION} m of the origin, got {v}"))
+                );
+            }
         }
         for (i, v) in p.rpy.iter().enumerate() {
             self.finite(&path.key("rpy").index(i), *v)?;
@@ -392,7 +414,17 @@ fn robot(ctx: &Ctx, p: &FieldPath, r: &super::schema::RobotFile, source: &Source
     }
     ctx.finite(&p.key("base").key("yaw"), r.base.yaw)?;
     for (i, v) in r.arm.iter().enumerate() {
-        ctx.finite(&p.key("arm").index(i), *v)?;
+        let at = p.key("arm").index(i);
+        ctx.finite(&at, *v)?;
+        // The arm's joints are `arm_joint_1`..`arm_joint_5` (robot::ARM_JOINTS); a start
+        // outside a joint's limits makes the motors fight the limit from the first step.
+        let name = format!("arm_joint_{}", i + 1);
+        if let Some(j) = urdf.joints.iter().find(|j| j.name == name) {
+            let (lo, hi) = (j.limit.lower, j.limit.upper);
+            if hi > lo && !(lo - 1e-6..=hi + 1e-6).contains(v) {
+                return Err(ctx.err(&at, format!("{v} rad is outside the limits of {name} in {}: expected {lo} to {hi}", r.urdf)));
+            }
+        }
     }
     ctx.non_negative(&p.key("gripper"), r.gripper)?;
     Ok(RobotSpec {
