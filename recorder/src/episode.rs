@@ -12,7 +12,6 @@ use crate::layout;
 use crate::read::{ReadError, ReadErrorKind, Recording, read_recording_bytes};
 use crate::time::{Stamp, nanos_to_seconds, seconds_to_nanos};
 use crate::write::{DemoHeader, DemoWriter, FileSink, WriteError, WriteErrorKind, WriteSettings, WriteStats};
-use mcap::MessageStream;
 use serde::{Deserialize, Serialize};
 use slhap_sim::demonstration::{JointStateSample, MocapFrame};
 use std::collections::BTreeMap;
@@ -320,8 +319,7 @@ pub fn read_episode_bytes(label: &str, bytes: &[u8]) -> Result<Episode, ReadErro
     let fail = |kind: ReadErrorKind| ReadError { file: label.to_string(), kind };
     let mut episode = Episode { recording, observations: Vec::new(), actions: Vec::new(), rewards: Vec::new() };
     let mut seen = [false; 3];
-    for message in MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into()).map_err(|e| fail(e.into()))? {
-        let m = message.map_err(|e| fail(e.into()))?;
+    for m in crate::chunk::messages(bytes).map_err(|e| fail(e.into()))? {
         let topic = m.channel.topic.as_str();
         let slot = match topic {
             TOPIC_OBSERVATION => 0,

@@ -7,7 +7,7 @@ use crate::layout::{self, METADATA_DEMONSTRATION, METADATA_RECORDING, TOPICS};
 use crate::meta::{DemoRecord, RecordingStatus, TopicCounts, parse_demo_metadata, parse_recording_metadata};
 use crate::scene::decode_scene;
 use crate::tf::decode_tf;
-use mcap::{Channel, MAGIC, MessageStream, Summary};
+use mcap::{Channel, MAGIC, Summary};
 use slhap_sim::demonstration::{Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, PrimitiveSpan, Utterance, VisualShape};
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -383,10 +383,9 @@ fn read_inner(bytes: &[u8]) -> Result<Recording, ReadErrorKind> {
         attachments.push(mcap::read::attachment(bytes, index)?);
     }
     let mut asm = Assembler::new(record);
-    // Every chunk's CRC is checked: a flipped byte that still decompresses is refused, as
-    // Python's `make_reader(validate_crcs=True)` refuses it (`inspect` then recovers).
-    for message in MessageStream::new_with_options(bytes, mcap::read::Options::ValidateChunkCrcs.into())? {
-        let m = message?;
+    // Bounded by the bytes at hand, every chunk's CRC checked before its records are used: a
+    // flipped byte is refused, as Python's `make_reader(validate_crcs=True)` refuses it.
+    for m in crate::chunk::messages(bytes)? {
         asm.add(&m.channel.topic, m.log_time, &m.data)?;
     }
     let counts = asm.counts();

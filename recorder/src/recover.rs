@@ -7,7 +7,7 @@
 use crate::layout::METADATA_DEMONSTRATION;
 use crate::meta::RecordingStatus;
 use crate::read::{Assembler, ReadError, ReadErrorKind, Recording, check_channels, check_counts, parse_metadata};
-use mcap::read::{ChannelAccumulator, ChunkReader};
+use mcap::read::ChannelAccumulator;
 use mcap::records::{Metadata, Record, op};
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use mcap::{Channel, MAGIC, McapError, Message};
@@ -19,9 +19,6 @@ use std::sync::Arc;
 
 /// Opcode and length prefix of every MCAP record.
 const RECORD_PREFIX: u64 = 1 + 8;
-/// The largest chunk (uncompressed) recovery decodes; a damaged header claiming more is
-/// refused instead of allocated. The writer's chunks are about 1 MiB.
-const MAX_CHUNK_UNCOMPRESSED: u64 = 1 << 30;
 
 /// The chunk that the end of the file cut, as far as its header could be read.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -135,15 +132,9 @@ fn decode_chunk(
     acc: &mut ChannelAccumulator<'static>,
     channel_ids: &mut BTreeSet<u16>,
 ) -> Result<Vec<Message<'static>>, McapError> {
-    let Record::Chunk { header, data } = mcap::parse_record(op::CHUNK, body)? else {
-        return Err(McapError::UnexpectedEoc);
-    };
-    if header.uncompressed_size > MAX_CHUNK_UNCOMPRESSED {
-        return Err(McapError::ChunkTooLarge(header.uncompressed_size));
-    }
     let mut messages = Vec::new();
-    for record in ChunkReader::new(header, &data)? {
-        match record? {
+    for record in crate::chunk::chunk_records(body)? {
+        match record {
             Record::Schema { header, data } => acc.add_schema_from_slice(header, &data)?,
             Record::Channel(c) => {
                 let id = c.id;

@@ -309,3 +309,30 @@ fn a_byte_flipped_in_a_chunk_is_refused_by_its_crc() {
     assert!(refused >= 30, "{refused} of 39 flips refused");
     assert!(crc >= 1, "no flip was refused by a CRC");
 }
+
+#[test]
+fn byte_flips_and_cuts_never_panic_or_abort_the_reader_or_recovery() {
+    // Issue 16, item 5: flipped length bytes once asked mcap's readers for 6.7e18 bytes (an
+    // abort) or overflowed a capacity (a panic); 17 of 150 flipped files crashed `inspect`.
+    use rand::{Rng, SeedableRng};
+    let demo = sample_demonstration(3, 600);
+    let (_, sink) = write_demonstration_to(Cursor::new(Vec::new()), std::path::Path::new("memory"), &demo).unwrap();
+    let bytes = sink.into_inner();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(16);
+    for _ in 0..300 {
+        let mut b = bytes.clone();
+        for _ in 0..rng.random_range(1..=8) {
+            let at = rng.random_range(0..b.len());
+            b[at] = rng.random();
+        }
+        if rng.random_bool(0.3) {
+            b.truncate(rng.random_range(0..b.len()));
+        }
+        if let Ok(r) = read_recording_bytes("flipped", &b) {
+            // Read without error: then it is the recording, bit for bit.
+            assert_eq!(r.demonstration, demo);
+        }
+        let rec = recover_bytes("flipped", &b);
+        let _ = rec.to_recording();
+    }
+}

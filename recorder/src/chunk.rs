@@ -1,0 +1,122 @@
+//! Reading a file's messages with every size bounded by the bytes at hand: the file's records
+//! taken whole (no record longer than the file), each chunk decompressed into at most its
+//! declared size (itself capped) and its CRC checked before any of its records is used, and
+//! each record inside a chunk no longer than what is left of it.
+//!
+//! Written by hand because mcap's streaming readers size their buffers from a record's
+//! declared length before checking it: a flipped length byte asked for 6.7e18 bytes
+//! (an abort) or overflowed the capacity (a panic) in the reader and in recovery.
+
+use mcap::read::ChannelAccumulator;
+use mcap::records::{ChunkHeader, Record, op};
+use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
+use mcap::{McapError, Message};
+use std::borrow::Cow;
+
+/// The largest uncompressed chunk accepted (bytes): the writer makes 1 MiB chunks.
+pub const MAX_CHUNK_UNCOMPRESSED: u64 = 256 * 1024 * 1024;
+
+/// Opcode (1 byte) and length (8 bytes) in front of every record.
+const RECORD_PREFIX: usize = 9;
+
+/// The records of one chunk (`body`: the chunk record's body), decompressed within its
+/// declared size and checked against its CRC.
+pub(crate) fn chunk_records(body: &[u8]) -> Result<Vec<Record<'static>>, McapError> {
+    let Record::Chunk { header, data } = mcap::parse_record(op::CHUNK, body)? else {
+        return Err(McapError::UnexpectedEoc);
+    };
+    let raw = decompress(&header, &data)?;
+    if header.uncompressed_crc != 0 {
+        let calculated = crc32fast::hash(&raw);
+        if calculated != header.uncompressed_crc {
+            return Err(McapError::BadChunkCrc { saved: header.uncompressed_crc, calculated });
+        }
+    }
+    let mut records = Vec::new();
+    let mut rest: &[u8] = &raw;
+    while !rest.is_empty() {
+        if rest.len() < RECORD_PREFIX {
+            return Err(McapError::UnexpectedEoc);
+        }
+        let opcode = rest[0];
+        let mut len = [0u8; 8];
+        len.copy_from_slice(&rest[1..RECORD_PREFIX]);
+        let len = u64::from_le_bytes(len);
+        if len > (rest.len() - RECORD_PREFIX) as u64 {
+            return Err(McapError::RecordTooLarge { opcode, len });
+        }
+        let end = RECORD_PREFIX + len as usize;
+        records.push(mcap::parse_record(opcode, &rest[RECORD_PREFIX..end])?.into_owned());
+        rest = &rest[end..];
+    }
+    Ok(records)
+}
+
+/// A chunk's data uncompressed, at most `header.uncompressed_size` bytes.
+fn decompress<'a>(header: &ChunkHeader, data: &'a [u8]) -> Result<Cow<'a, [u8]>, McapError> {
+    if header.uncompressed_size > MAX_CHUNK_UNCOMPRESSED {
+        return Err(McapError::ChunkTooLarge(header.uncompressed_size));
+    }
+    let size = header.uncompressed_size as usize;
+    let raw = match header.compression.as_str() {
+        "" => Cow::Borrowed(data),
+        // Bounded: zstd refuses to write past `size` bytes.
+        "zstd" => Cow::Owned(zstd::bulk::decompress(data, size).map_err(|e| McapError::DecompressionError(e.to_string()))?),
+        other => return Err(McapError::UnsupportedCompression(other.to_string())),
+    };
+    if raw.len() != size {
+        return Err(McapError::BadChunkLength { header: header.uncompressed_size, available: raw.len() as u64 });
+    }
+    Ok(raw)
+}
+
+/// Every message of a whole file in memory, in file order, each linked to its channel; the
+/// first malformed record, bad chunk or cut end is an error.
+pub(crate) fn messages(bytes: &[u8]) -> Result<Vec<Message<'static>>, McapError> {
+    let mut reader =
+        LinearReader::new_with_options(LinearReaderOptions::default().with_emit_chunks(true).with_record_length_limit(bytes.len()));
+    let mut acc: ChannelAccumulator<'static> = ChannelAccumulator::default();
+    let mut out = Vec::new();
+    let mut rest = bytes;
+    let mut data_end = false;
+    while let Some(event) = reader.next_event() {
+        match event? {
+            LinearReadEvent::ReadRequest(need) => {
+                if rest.is_empty() {
+                    return Err(McapError::UnexpectedEof);
+                }
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                if opcode == op::DATA_END {
+                    data_end = true;
+                    continue;
+                }
+                let records = if opcode == op::CHUNK { chunk_records(data)? } else { vec![mcap::parse_record(opcode, data)?.into_owned()] };
+                for record in records {
+                    match record {
+                        // Definitions repeat in the summary; those of the data section count.
+                        Record::Schema { header, data } if !data_end => acc.add_schema_from_slice(header, &data)?,
+                        Record::Channel(c) if !data_end => acc.add_channel(c)?,
+                        Record::Message { header, data } => {
+                            let channel =
+                                acc.get(header.channel_id).ok_or(McapError::UnknownChannel(header.sequence, header.channel_id))?;
+                            out.push(Message {
+                                channel,
+                                sequence: header.sequence,
+                                log_time: header.log_time,
+                                publish_time: header.publish_time,
+                                data: Cow::Owned(data.into_owned()),
+                            });
+                        }
+                        _ => {}
+                    }
+                }
+            }
+        }
+    }
+    Ok(out)
+}
