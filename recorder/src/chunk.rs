@@ -101,17 +101,7 @@ pub(crate) fn messages(bytes: &[u8]) -> Result<Vec<Message<'static>>, McapError>
                         // Definitions repeat in the summary; those of the data section count.
                         Record::Schema { header, data } if !data_end => acc.add_schema_from_slice(header, &data)?,
                         Record::Channel(c) if !data_end => acc.add_channel(c)?,
-                        Record::Message { header, data } => {
-                            let channel =
-                                acc.get(header.channel_id).ok_or(McapError::UnknownChannel(header.sequence, header.channel_id))?;
-                            out.push(Message {
-                                channel,
-                                sequence: header.sequence,
-                                log_time: header.log_time,
-                                publish_time: header.publish_time,
-                                data: Cow::Owned(data.into_owned()),
-                            });
-                        }
+                        Record::Message { header, data } => out.push(linked(&acc, header, data)?),
                         _ => {}
                     }
                 }
@@ -119,4 +109,20 @@ pub(crate) fn messages(bytes: &[u8]) -> Result<Vec<Message<'static>>, McapError>
         }
     }
     Ok(out)
+}
+
+/// A message record linked to its channel, which must have been defined before it.
+pub(crate) fn linked(
+    acc: &ChannelAccumulator<'static>,
+    header: mcap::records::MessageHeader,
+    data: Cow<'_, [u8]>,
+) -> Result<Message<'static>, McapError> {
+    let channel = acc.get(header.channel_id).ok_or(McapError::UnknownChannel(header.sequence, header.channel_id))?;
+    Ok(Message {
+        channel,
+        sequence: header.sequence,
+        log_time: header.log_time,
+        publish_time: header.publish_time,
+        data: Cow::Owned(data.into_owned()),
+    })
 }

@@ -12,7 +12,6 @@ use mcap::records::{Metadata, Record, op};
 use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use mcap::{Channel, MAGIC, McapError, Message};
 use serde::{Deserialize, Serialize};
-use std::borrow::Cow;
 use std::collections::BTreeSet;
 use std::path::Path;
 use std::sync::Arc;
@@ -141,16 +140,7 @@ fn decode_chunk(
                 acc.add_channel(c)?;
                 channel_ids.insert(id);
             }
-            Record::Message { header, data } => {
-                let channel = acc.get(header.channel_id).ok_or(McapError::UnknownChannel(header.sequence, header.channel_id))?;
-                messages.push(Message {
-                    channel,
-                    sequence: header.sequence,
-                    log_time: header.log_time,
-                    publish_time: header.publish_time,
-                    data: Cow::Owned(data.into_owned()),
-                });
-            }
+            Record::Message { header, data } => messages.push(crate::chunk::linked(acc, header, data)?),
             _ => {}
         }
     }
@@ -239,14 +229,9 @@ pub fn recover_bytes(label: &str, bytes: &[u8]) -> RecoveredFile {
                             }
                             Ok(Record::Schema { .. } | Record::Channel(_)) => report.summary = true,
                             Ok(Record::Message { header, data }) => {
-                                if let Some(channel) = acc.get(header.channel_id) {
-                                    messages.push(Message {
-                                        channel,
-                                        sequence: header.sequence,
-                                        log_time: header.log_time,
-                                        publish_time: header.publish_time,
-                                        data: Cow::Owned(data.into_owned()),
-                                    });
+                                // A message whose channel is unknown is dropped.
+                                if let Ok(m) = crate::chunk::linked(&acc, header, data) {
+                                    messages.push(m);
                                 }
                             }
                             Ok(Record::Metadata(m)) => metadata.push(m),
