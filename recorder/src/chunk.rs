@@ -17,7 +17,7 @@ use std::borrow::Cow;
 pub const MAX_CHUNK_UNCOMPRESSED: u64 = 256 * 1024 * 1024;
 
 /// Opcode (1 byte) and length (8 bytes) in front of every record.
-const RECORD_PREFIX: usize = 9;
+pub(crate) const RECORD_PREFIX: usize = 9;
 
 /// The records of one chunk (`body`: the chunk record's body), decompressed within its
 /// declared size and checked against its CRC.

@@ -5,9 +5,9 @@
 use crate::write::{WriteError, write_demonstration, write_partial_demonstration};
 use rayon::prelude::*;
 use slhap_sim::Scene;
-use slhap_sim::demonstration::{DemoConfig, DemoError, UserStyle, demo_seed, demonstrate, user_name};
+use slhap_sim::demonstration::{DemoConfig, DemoError, demonstrate_as_user, user_name};
 use slhap_sim::progress::{Counter, ProgressFn};
-use slhap_sim::task::{DEFAULT_PLANS, Plan};
+use slhap_sim::task::Plan;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 
@@ -131,14 +131,13 @@ pub fn generate(
                 return Ok(None);
             }
             let plan = &plans[p];
-            let style = UserStyle::draw(seed, u);
-            let s = demo_seed(seed, &plan.name, u);
             let path = out.join(file_name(&plan.name, u + 1));
-            let name = user_name(u);
-            let (demo, complete) = match demonstrate(scene, plan, &style, &name, s, config, Some(stop)) {
+            let (demo, complete) = match demonstrate_as_user(scene, plan, seed, u, config, Some(stop)) {
                 Ok(d) => (d, true),
                 Err(DemoError::Stopped(partial)) => (*partial, false),
-                Err(e) => return Err(GenerateError::Demonstration { plan: plan.name.clone(), user: name, message: e.to_string() }),
+                Err(e) => {
+                    return Err(GenerateError::Demonstration { plan: plan.name.clone(), user: user_name(u), message: e.to_string() });
+                }
             };
             let stats = if complete {
                 write_demonstration(&path, &demo)?
@@ -177,8 +176,7 @@ pub fn generate(
 /// The default scene and plans (main1, main2, nut, tire).
 pub fn default_plans() -> Result<(Scene, Vec<Plan>), GenerateError> {
     let scene = Scene::default_scene().map_err(|e| GenerateError::Setup(e.to_string()))?;
-    let plans =
-        DEFAULT_PLANS.iter().map(|p| Plan::builtin(p).map_err(|e| GenerateError::Setup(e.to_string()))).collect::<Result<_, _>>()?;
+    let plans = Plan::default_plans().map_err(|e| GenerateError::Setup(e.to_string()))?;
     Ok((scene, plans))
 }
 

@@ -17,7 +17,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 /// Opcode and length prefix of every MCAP record.
-const RECORD_PREFIX: u64 = 1 + 8;
+const RECORD_PREFIX: u64 = crate::chunk::RECORD_PREFIX as u64;
 
 /// The chunk that the end of the file cut, as far as its header could be read.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]

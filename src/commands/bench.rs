@@ -113,7 +113,7 @@ fn physics(scene: Option<&str>, runs: usize, seconds: f64, json: bool) -> anyhow
 }
 
 fn generation(users: usize, seed: u64, json: bool) -> anyhow::Result<()> {
-    use slhap_sim::demonstration::{DemoConfig, UserStyle, demonstrate};
+    use slhap_sim::demonstration::{DemoConfig, demonstrate_as_user};
     let (scene, plans) = slhap_recorder::generate::default_plans()?;
     let dir = std::env::temp_dir().join(format!("slhap-bench-{}", std::process::id()));
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
@@ -132,17 +132,7 @@ fn generation(users: usize, seed: u64, json: bool) -> anyhow::Result<()> {
     // Write throughput: the same demonstrations written again from memory.
     let demos: Vec<_> = (0..2)
         .flat_map(|u| plans.iter().map(move |p| (u, p)))
-        .map(|(u, p)| {
-            demonstrate(
-                &scene,
-                p,
-                &UserStyle::draw(seed, u),
-                "user",
-                slhap_sim::demonstration::demo_seed(seed, &p.name, u),
-                &DemoConfig::default(),
-                None,
-            )
-        })
+        .map(|(u, p)| demonstrate_as_user(&scene, p, seed, u, &DemoConfig::default(), None))
         .collect::<Result<_, _>>()?;
     std::fs::create_dir_all(&dir)?;
     let t = std::time::Instant::now();

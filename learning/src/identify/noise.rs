@@ -5,9 +5,9 @@
 use super::{IdentifyConfig, IdentifyError, Variant, identify_users, table};
 use rayon::prelude::*;
 use slhap_sim::Scene;
-use slhap_sim::demonstration::{DemoConfig, NoiseKind, UserRecordings, UserStyle, demo_seed, demonstrate, user_name};
+use slhap_sim::demonstration::{DemoConfig, NoiseKind, UserRecordings, demonstrate_as_user, user_name};
 use slhap_sim::progress::{Counter, ProgressFn};
-use slhap_sim::task::{DEFAULT_PLANS, Plan};
+use slhap_sim::task::Plan;
 
 /// One noise level's result.
 #[derive(Debug, Clone, serde::Serialize)]
@@ -38,17 +38,16 @@ pub fn demonstrate_default(
 ) -> Result<Vec<UserRecordings>, IdentifyError> {
     let setup = |problem: String| IdentifyError::User { user: "(dataset)".into(), problem };
     let scene = Scene::default_scene().map_err(|e| setup(e.to_string()))?;
-    let plans: Vec<Plan> = DEFAULT_PLANS.iter().map(|p| Plan::builtin(p).map_err(|e| setup(e.to_string()))).collect::<Result<_, _>>()?;
+    let plans = Plan::default_plans().map_err(|e| setup(e.to_string()))?;
     let counter = Counter::new("demonstrating", users * plans.len(), progress);
     (0..users)
         .into_par_iter()
         .map(|u| {
             let name = user_name(u);
-            let style = UserStyle::draw(seed, u);
             let mut demos = Vec::new();
             let mut labels = Vec::new();
             for plan in &plans {
-                let d = demonstrate(&scene, plan, &style, &name, demo_seed(seed, &plan.name, u), config, None)
+                let d = demonstrate_as_user(&scene, plan, seed, u, config, None)
                     .map_err(|e| IdentifyError::User { user: name.clone(), problem: format!("{}: {e}", plan.name) })?;
                 demos.push(d);
                 labels.push(format!("{} by {name}", plan.name));

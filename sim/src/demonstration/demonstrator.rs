@@ -303,6 +303,21 @@ fn yaw_of(r: &UnitQuaternion<f64>) -> f64 {
     v.y.atan2(v.x)
 }
 
+/// The 0-based `user` of a dataset seeded `seed` demonstrating `plan`: the user's style,
+/// name and the demonstration's seed as every dataset derives them (`slhap generate`, the
+/// in-memory sweeps, the benchmarks).
+pub fn demonstrate_as_user(
+    scene: &Scene,
+    plan: &Plan,
+    seed: u64,
+    user: usize,
+    config: &DemoConfig,
+    stop: Option<&AtomicBool>,
+) -> Result<Demonstration, DemoError> {
+    let style = UserStyle::draw(seed, user);
+    demonstrate(scene, plan, &style, &super::user::user_name(user), super::user::demo_seed(seed, &plan.name, user), config, stop)
+}
+
 /// Makes a narrated demonstration of `plan` in `scene` by `user`. The
 /// youBot is left out of the physics (the person does not need it); its
 /// URDF is still attached to the record.

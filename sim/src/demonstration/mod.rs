@@ -13,7 +13,7 @@ mod user;
 mod visuals;
 
 pub use check::{Interpenetration, deepest_interpenetration};
-pub use demonstrator::{DemoConfig, DemoError, demonstrate};
+pub use demonstrator::{DemoConfig, DemoError, demonstrate, demonstrate_as_user};
 pub use moves::{
     ARM_GOAL, BASE_FROM_OBJECT, BASE_GOAL, MoveExperiment, OBJECT_1, OBJECT_2, TIP_ABOVE_OBJECT, demonstrate_moves, feature_snapshot,
 };

@@ -115,6 +115,11 @@ impl Plan {
     /// The names of the built-in plans.
     pub const BUILTIN: [&'static str; 5] = ["main1", "main2", "nut", "tire", "rotate4"];
 
+    /// The plans of the default dataset ([`DEFAULT_PLANS`]), in that order.
+    pub fn default_plans() -> Result<Vec<Plan>, PlanError> {
+        DEFAULT_PLANS.iter().map(|p| Plan::builtin(p)).collect()
+    }
+
     /// A built-in plan by name.
     pub fn builtin(name: &str) -> Result<Plan, PlanError> {
         use Primitive::*;
