@@ -22,7 +22,7 @@ pub(crate) const RECORD_PREFIX: usize = 9;
 /// The records of one chunk (`body`: the chunk record's body), decompressed within its
 /// declared size and checked against its CRC.
 pub(crate) fn chunk_records(body: &[u8]) -> Result<Vec<Record<'static>>, McapError> {
-    let Record::Chunk { header, data } = mcap::parse_record(op::CHUNK, body)? else {
+    let Record::Chunk { header, data } = crate::bounds::parse_record(op::CHUNK, body)? else {
         return Err(McapError::UnexpectedEoc);
     };
     let raw = decompress(&header, &data)?;
@@ -46,7 +46,7 @@ pub(crate) fn chunk_records(body: &[u8]) -> Result<Vec<Record<'static>>, McapErr
             return Err(McapError::RecordTooLarge { opcode, len });
         }
         let end = RECORD_PREFIX + len as usize;
-        records.push(mcap::parse_record(opcode, &rest[RECORD_PREFIX..end])?.into_owned());
+        records.push(crate::bounds::parse_record(opcode, &rest[RECORD_PREFIX..end])?.into_owned());
         rest = &rest[end..];
     }
     Ok(records)
@@ -70,13 +70,30 @@ fn decompress<'a>(header: &ChunkHeader, data: &'a [u8]) -> Result<Cow<'a, [u8]>,
     Ok(raw)
 }
 
-/// Every message of a whole file in memory, in file order, each linked to its channel; the
-/// first malformed record, bad chunk or cut end is an error.
-pub(crate) fn messages(bytes: &[u8]) -> Result<Vec<Message<'static>>, McapError> {
+/// What a whole file holds, read in one pass in file order.
+#[derive(Default)]
+pub(crate) struct Scan {
+    /// Every message, linked to its channel.
+    pub messages: Vec<Message<'static>>,
+    /// Every channel defined in the data section, by id.
+    pub channels: Vec<std::sync::Arc<mcap::Channel<'static>>>,
+    /// Metadata records.
+    pub metadata: Vec<mcap::records::Metadata>,
+    /// Attachments: name and bytes (their CRCs checked).
+    pub attachments: Vec<(String, Vec<u8>)>,
+    /// Whether the footer points at a summary section.
+    pub summary: bool,
+}
+
+/// Every record of a whole file in memory, in file order, each message linked to its
+/// channel; the first malformed record, bad chunk, bad attachment CRC or cut end is an
+/// error. No index or offset the file gives is followed: everything comes from one pass.
+pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, McapError> {
     let mut reader =
         LinearReader::new_with_options(LinearReaderOptions::default().with_emit_chunks(true).with_record_length_limit(bytes.len()));
     let mut acc: ChannelAccumulator<'static> = ChannelAccumulator::default();
-    let mut out = Vec::new();
+    let mut ids = std::collections::BTreeSet::new();
+    let mut out = Scan::default();
     let mut rest = bytes;
     let mut data_end = false;
     while let Some(event) = reader.next_event() {
@@ -95,20 +112,48 @@ pub(crate) fn messages(bytes: &[u8]) -> Result<Vec<Message<'static>>, McapError>
                     data_end = true;
                     continue;
                 }
-                let records = if opcode == op::CHUNK { chunk_records(data)? } else { vec![mcap::parse_record(opcode, data)?.into_owned()] };
+                let records =
+                    if opcode == op::CHUNK { chunk_records(data)? } else { vec![crate::bounds::parse_record(opcode, data)?.into_owned()] };
                 for record in records {
                     match record {
                         // Definitions repeat in the summary; those of the data section count.
                         Record::Schema { header, data } if !data_end => acc.add_schema_from_slice(header, &data)?,
-                        Record::Channel(c) if !data_end => acc.add_channel(c)?,
-                        Record::Message { header, data } => out.push(linked(&acc, header, data)?),
+                        Record::Channel(c) if !data_end => {
+                            ids.insert(c.id);
+                            acc.add_channel(c)?
+                        }
+                        Record::Message { header, data } => out.messages.push(linked(&acc, header, data)?),
+                        Record::Metadata(m) => out.metadata.push(m),
+                        Record::Attachment { header, data, crc } => {
+                            let calculated = attachment_crc(&header, &data);
+                            if crc != 0 && crc != calculated {
+                                return Err(McapError::BadAttachmentCrc { saved: crc, calculated });
+                            }
+                            out.attachments.push((header.name, data.into_owned()));
+                        }
+                        Record::Footer(f) => out.summary = f.summary_start != 0,
                         _ => {}
                     }
                 }
             }
         }
     }
+    out.channels = ids.iter().filter_map(|&id| acc.get(id)).collect();
     Ok(out)
+}
+
+/// An attachment's CRC as the specification defines it: over every field before the CRC.
+fn attachment_crc(header: &mcap::records::AttachmentHeader, data: &[u8]) -> u32 {
+    let mut h = crc32fast::Hasher::new();
+    h.update(&header.log_time.to_le_bytes());
+    h.update(&header.create_time.to_le_bytes());
+    for s in [&header.name, &header.media_type] {
+        h.update(&(s.len() as u32).to_le_bytes());
+        h.update(s.as_bytes());
+    }
+    h.update(&(data.len() as u64).to_le_bytes());
+    h.update(data);
+    h.finalize()
 }
 
 /// A message record linked to its channel, which must have been defined before it.

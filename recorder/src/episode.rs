@@ -319,7 +319,7 @@ pub fn read_episode_bytes(label: &str, bytes: &[u8]) -> Result<Episode, ReadErro
     let fail = |kind: ReadErrorKind| ReadError { file: label.to_string(), kind };
     let mut episode = Episode { recording, observations: Vec::new(), actions: Vec::new(), rewards: Vec::new() };
     let mut seen = [false; 3];
-    for m in crate::chunk::messages(bytes).map_err(|e| fail(e.into()))? {
+    for m in crate::chunk::scan(bytes).map_err(|e| fail(e.into()))?.messages {
         let topic = m.channel.topic.as_str();
         let slot = match topic {
             TOPIC_OBSERVATION => 0,

@@ -2,6 +2,7 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+mod bounds;
 mod chunk;
 pub mod dataset;
 pub mod episode;

@@ -7,7 +7,7 @@ use crate::layout::{self, METADATA_DEMONSTRATION, METADATA_RECORDING, TOPICS};
 use crate::meta::{DemoRecord, RecordingStatus, TopicCounts, parse_demo_metadata, parse_recording_metadata};
 use crate::scene::decode_scene;
 use crate::tf::decode_tf;
-use mcap::{Channel, MAGIC, Summary};
+use mcap::{Channel, MAGIC};
 use slhap_sim::demonstration::{Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, PrimitiveSpan, Utterance, VisualShape};
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -361,31 +361,21 @@ pub fn read_recording_bytes(label: &str, bytes: &[u8]) -> Result<Recording, Read
 }
 
 fn read_inner(bytes: &[u8]) -> Result<Recording, ReadErrorKind> {
-    let summary = match Summary::read(bytes) {
-        Ok(Some(summary)) => summary,
-        Ok(None) => return Err(ReadErrorKind::NoSummary),
-        // An MCAP start without the closing magic: cut or never finished.
-        Err(_) if bytes.starts_with(MAGIC) && !bytes.ends_with(MAGIC) => {
-            return Err(ReadErrorKind::NoSummary);
-        }
-        Err(e) => return Err(e.into()),
-    };
-    let mut channels: Vec<&Channel<'_>> = summary.channels.values().map(|c| c.as_ref()).collect();
-    channels.sort_by_key(|c| c.id);
-    check_channels(channels)?;
-    let mut metadata = Vec::with_capacity(summary.metadata_indexes.len());
-    for index in &summary.metadata_indexes {
-        metadata.push(mcap::read::metadata(bytes, index)?);
+    // An MCAP start without the closing magic: cut or never finished.
+    if bytes.starts_with(MAGIC) && !bytes.ends_with(MAGIC) {
+        return Err(ReadErrorKind::NoSummary);
     }
-    let (record, recording) = parse_metadata(metadata.iter().map(|m| (m.name.as_str(), &m.metadata)))?;
-    let mut attachments = Vec::with_capacity(summary.attachment_indexes.len());
-    for index in &summary.attachment_indexes {
-        attachments.push(mcap::read::attachment(bytes, index)?);
+    // One pass, bounded by the bytes at hand, every chunk's and attachment's CRC checked
+    // before its records are used: a flipped byte is refused, as Python's
+    // `make_reader(validate_crcs=True)` refuses it. No offset the file gives is followed.
+    let scan = crate::chunk::scan(bytes)?;
+    if !scan.summary {
+        return Err(ReadErrorKind::NoSummary);
     }
+    check_channels(scan.channels.iter().map(|c| c.as_ref()))?;
+    let (record, recording) = parse_metadata(scan.metadata.iter().map(|m| (m.name.as_str(), &m.metadata)))?;
     let mut asm = Assembler::new(record);
-    // Bounded by the bytes at hand, every chunk's CRC checked before its records are used: a
-    // flipped byte is refused, as Python's `make_reader(validate_crcs=True)` refuses it.
-    for m in crate::chunk::messages(bytes)? {
+    for m in &scan.messages {
         asm.add(&m.channel.topic, m.log_time, &m.data)?;
     }
     let counts = asm.counts();
@@ -396,6 +386,6 @@ fn read_inner(bytes: &[u8]) -> Result<Recording, ReadErrorKind> {
         }
         None => RecordingStatus::Unfinished,
     };
-    let demonstration = asm.finish(|name| attachments.iter().find(|a| a.name == name).map(|a| a.data.as_ref()), true)?;
+    let demonstration = asm.finish(|name| scan.attachments.iter().find(|(n, _)| n == name).map(|(_, d)| d.as_slice()), true)?;
     Ok(Recording { demonstration, status, counts })
 }

@@ -217,7 +217,7 @@ pub fn recover_bytes(label: &str, bytes: &[u8]) -> RecoveredFile {
                     _ => {
                         // Schemas and channels repeat in the summary; definitions outside
                         // chunks are kept, and conflicting ones are ignored (the first wins).
-                        match mcap::parse_record(opcode, data) {
+                        match crate::bounds::parse_record(opcode, data) {
                             Ok(Record::Schema { header, data }) if !report.data_end => {
                                 let _ = acc.add_schema_from_slice(header, &data);
                             }

@@ -32,6 +32,10 @@ const CASES: &[(&str, Option<usize>, &[&str])] = &[
     ("tiny_size.toml", Some(11), &["object[1].size[1]", "0.000001"]),
     ("far_pose.toml", Some(10), &["object[1].pose.xyz[0]", "within 1000 m", "1000000"]),
     ("arm_outside_limits.toml", Some(6), &["robot.arm[1]", "100 rad", "arm_joint_2", "youbot.urdf"]),
+    // Item 12: the message said "(it has parent None)".
+    ("part_without_parent.toml", Some(13), &["part `nut 1` must name `left hub` as its parent (it has no parent)"]),
+    // Item 11: a URDF without a joint the youBot model needs passed `check`, then `sim` failed.
+    ("urdf_missing_joint.toml", None, &["missing_joint.urdf", "joint \"gripper_finger_joint_l\"", "the youBot model needs it"]),
 ];
 
 #[test]
@@ -54,4 +58,35 @@ fn every_broken_file_gives_a_clear_error() {
         }
     }
     assert!(CASES.len() >= 10);
+}
+
+/// Issue 16, item 4: a URDF nested 100,000 deep overflowed urdf-rs's stack after 35 s.
+#[test]
+fn a_deeply_nested_urdf_is_refused_with_its_line() {
+    let mut text = String::from("<robot name=\"deep\">\n");
+    text.push_str(&"<link name=\"a\">".repeat(100_000));
+    text.push_str(&"</link>".repeat(100_000));
+    text.push_str("\n</robot>\n");
+    let e = slhap_sim::scene::validate_urdf(&text, "deep.urdf").err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("deep.urdf") && e.contains("nest more than 32 deep"), "{e}");
+}
+
+/// Issue 16, item 12: a cut URDF said only "No elements found"; a joint cycle said
+/// "expected one root link, found 0: ;".
+#[test]
+fn a_cut_urdf_and_a_joint_cycle_say_where_and_what() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/youbot.urdf");
+    let full = std::fs::read_to_string(dir).unwrap_or_default();
+    let cut = &full[..full.len() / 2];
+    let e = slhap_sim::scene::validate_urdf(cut, "cut.urdf").expect_err("a cut URDF is refused");
+    assert!(e.to_string().contains("cut.urdf") && e.to_string().contains("well-formed"), "{e}");
+    assert_eq!(e.line, Some(cut.lines().count()), "the error gives the line where the text ends: {e}");
+    let cycle = r#"<robot name="c">
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="ab" type="fixed"><parent link="a"/><child link="b"/></joint>
+  <joint name="ba" type="fixed"><parent link="b"/><child link="a"/></joint>
+</robot>"#;
+    let e = slhap_sim::scene::validate_urdf(cycle, "cycle.urdf").err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("joint cycle") && (e.contains("a -> b -> a") || e.contains("b -> a -> b")), "{e}");
 }

@@ -218,7 +218,14 @@ fn build(ctx: &Ctx, raw: SceneFile, source: &Source) -> Result<Scene, SceneError
             if objects[pi].parent != Some(ObjectId(i)) {
                 return Err(ctx.err(
                     &p.index(k),
-                    format!("part `{part}` must name `{}` as its parent (it has parent {:?})", o.name, raw.objects[pi].parent),
+                    format!(
+                        "part `{part}` must name `{}` as its parent ({})",
+                        o.name,
+                        match &raw.objects[pi].parent {
+                            Some(other) => format!("its parent is `{other}`"),
+                            None => "it has no parent".to_string(),
+                        }
+                    ),
                 ));
             }
             objects[i].parts.push(ObjectId(pi));
@@ -409,6 +416,9 @@ fn robot(ctx: &Ctx, p: &FieldPath, r: &super::schema::RobotFile, source: &Source
     let field = p.key("urdf").to_string();
     let urdf_text = source.read(ctx.file, line, &field, &r.urdf)?;
     let urdf = validate_urdf(&urdf_text, &r.urdf)?;
+    // The world builds the youBot from these joints and links: a URDF without one of them
+    // is refused here, not when the world is built.
+    crate::robot::YoubotModel::from_urdf(&urdf, &r.urdf)?;
     for (i, v) in r.base.xy.iter().enumerate() {
         ctx.finite(&p.key("base").key("xy").index(i), *v)?;
     }

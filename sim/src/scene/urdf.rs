@@ -7,8 +7,49 @@ use super::source::check_reference;
 use std::collections::{HashMap, HashSet};
 use urdf_rs::{Geometry, JointType, Robot};
 
+/// The deepest element nesting accepted: a URDF nests five deep (robot, link, visual,
+/// geometry, box); urdf-rs's parser recurses once per level and overflowed the stack on a
+/// document nested 100,000 deep.
+pub const MAX_URDF_DEPTH: usize = 32;
+
+/// The most XML nodes accepted (the youBot's URDF has about 2,000).
+const MAX_URDF_NODES: u32 = 1_000_000;
+
+/// Checks that `text` is well-formed XML without a DTD, at most [`MAX_URDF_DEPTH`] deep,
+/// with roxmltree (which does not recurse), so urdf-rs only sees documents it can take; a
+/// syntax error names its line.
+fn check_xml(text: &str, file: &str) -> Result<(), SceneError> {
+    let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: MAX_URDF_NODES, ..Default::default() };
+    let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| match e {
+        // roxmltree gives no position for a cut text: it is the last line.
+        roxmltree::Error::UnexpectedEndOfStream => SceneError::new(
+            file,
+            Some(text.lines().count().max(1)),
+            "",
+            "not a well-formed XML document: the text ends inside an element (a cut file?)",
+        ),
+        e => SceneError::new(file, Some(e.pos().row as usize), "", format!("not a well-formed XML document: {e}")),
+    })?;
+    // Depth by node id: descendants come in document order, each after its parent.
+    let mut depth = vec![0usize; doc.descendants().len()];
+    for n in doc.descendants() {
+        let d = n.parent().map_or(0, |p| depth[p.id().get_usize()] + 1);
+        depth[n.id().get_usize()] = d;
+        if n.is_element() && d > MAX_URDF_DEPTH {
+            return Err(SceneError::new(
+                file,
+                Some(doc.text_pos_at(n.range().start).row as usize),
+                format!("<{}>", n.tag_name().name()),
+                format!("elements nest more than {MAX_URDF_DEPTH} deep; expected a URDF (5 deep)"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Parses and validates URDF text; `file` labels errors.
 pub fn validate_urdf(text: &str, file: &str) -> Result<Robot, SceneError> {
+    check_xml(text, file)?;
     let robot = urdf_rs::read_from_string(text).map_err(|e| SceneError::new(file, None, "", format!("not a valid URDF document: {e}")))?;
     let line_of = |kind: &str, name: &str| find_element_line(text, kind, name);
     let err = |kind: &str, name: &str, msg: String| SceneError::new(file, line_of(kind, name), format!("{kind} \"{name}\""), msg);
@@ -90,6 +131,32 @@ pub fn validate_urdf(text: &str, file: &str) -> Result<Robot, SceneError> {
             }
         }
     }
+    // Cycles first: in a cycle every link has a parent, so there may be no root at all.
+    let parent_link: HashMap<&str, &str> = robot.joints.iter().map(|j| (j.child.link.as_str(), j.parent.link.as_str())).collect();
+    let mut acyclic: HashSet<&str> = HashSet::new();
+    for l in &robot.links {
+        let mut path = vec![l.name.as_str()];
+        let mut on_path: HashSet<&str> = HashSet::from([l.name.as_str()]);
+        let mut cur = l.name.as_str();
+        while let Some(&up) = parent_link.get(cur) {
+            if acyclic.contains(up) {
+                break;
+            }
+            if !on_path.insert(up) {
+                let start = path.iter().position(|n| *n == up).unwrap_or(0);
+                let mut cycle: Vec<&str> = path[start..].to_vec();
+                cycle.push(up);
+                return Err(err(
+                    "link",
+                    up,
+                    format!("is part of a joint cycle (child -> parent): {}; expected a tree of links", cycle.join(" -> ")),
+                ));
+            }
+            path.push(up);
+            cur = up;
+        }
+        acyclic.extend(path);
+    }
     let roots: Vec<&str> = robot.links.iter().map(|l| l.name.as_str()).filter(|n| !parent_of.contains_key(n)).collect();
     if roots.len() != 1 {
         return Err(SceneError::new(
@@ -98,17 +165,6 @@ pub fn validate_urdf(text: &str, file: &str) -> Result<Robot, SceneError> {
             "robot",
             format!("expected one root link, found {}: {}; every other link needs a parent joint", roots.len(), roots.join(", ")),
         ));
-    }
-    // Cycles: walk up from every link.
-    for l in &robot.links {
-        let mut seen = HashSet::new();
-        let mut cur = l.name.as_str();
-        while let Some(j) = parent_of.get(cur) {
-            if !seen.insert(cur) {
-                return Err(err("link", &l.name, "is part of a joint cycle".into()));
-            }
-            cur = robot.joints.iter().find(|x| x.name == *j).map(|x| x.parent.link.as_str()).unwrap_or(cur);
-        }
     }
     Ok(robot)
 }

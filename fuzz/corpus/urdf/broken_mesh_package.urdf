@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<robot name="broken">
+  <link name="base_link">
+    <inertial><mass value="1.0"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
+    <collision><geometry><mesh filename="package://youbot_description/meshes/base.dae"/></geometry></collision>
+  </link>
+</robot>
