@@ -248,8 +248,10 @@ pub fn load_recording(file: &Path) -> anyhow::Result<(Recording, Option<String>)
             Ok((
                 r,
                 Some(format!(
-                    "{first}; recovered {} messages from {} complete chunks, {} bytes lost",
-                    rep.recovered_messages, rep.complete_chunks, rep.lost_bytes
+                    "{first}; recovered {} messages from {} complete chunks; {}",
+                    rep.recovered_messages,
+                    rep.complete_chunks,
+                    rep.loss()
                 )),
             ))
         }

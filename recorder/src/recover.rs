@@ -1,15 +1,16 @@
-//! Recovery of truncated or unfinished files. mcap's sans-io linear reader is fed the
-//! bytes and yields whole records only (chunks included, undecoded), so a record cut by
-//! the end of the file is never half-used. Every complete chunk that decodes and passes
-//! its CRC gives all its messages; the report says what was lost after the last complete
-//! record and which parts of the file (data end, summary, footer, end magic) are missing.
+//! Recovery of truncated, unfinished or damaged files. The records are walked one by one,
+//! each taken only whole (a record cut by the end of the file is never half-used). A chunk
+//! that does not decode or fails its CRC is skipped and reported with its bytes and log
+//! times; a region where no record can be read (zeroed, overwritten) is skipped up to the
+//! next record that reads whole (a chunk only if its CRC holds), so the intact chunks
+//! after a damaged one are recovered too. The report says exactly which bytes were lost,
+//! and which parts of the file (data end, summary, footer, end magic) are missing.
 
 use crate::layout::METADATA_DEMONSTRATION;
 use crate::meta::RecordingStatus;
 use crate::read::{Assembler, ReadError, ReadErrorKind, Recording, check_channels, check_counts, parse_metadata};
 use mcap::read::ChannelAccumulator;
 use mcap::records::{Metadata, Record, op};
-use mcap::sans_io::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use mcap::{Channel, MAGIC, McapError, Message};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -37,7 +38,23 @@ pub struct CutChunk {
 pub struct BadChunk {
     /// Offset of the chunk record in the file.
     pub offset: u64,
+    /// Its length, prefix included: these bytes are lost.
+    pub len: u64,
+    /// Log times (ns) of its first and last message, as its header declares them.
+    pub log_times: (u64, u64),
     /// Why (bad CRC, bad compression, unknown channel, ...).
+    pub problem: String,
+}
+
+/// A region of the file where no record could be read, skipped up to the next record that
+/// reads whole.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SkippedRegion {
+    /// Offset of its first byte.
+    pub offset: u64,
+    /// Its length: these bytes are lost.
+    pub len: u64,
+    /// Why the record at its start could not be read.
     pub problem: String,
 }
 
@@ -46,16 +63,21 @@ pub struct BadChunk {
 pub struct RecoveryReport {
     /// Size of the input (bytes).
     pub file_len: u64,
-    /// Offset just past the last complete record: everything before it was read.
+    /// Offset just past the last complete record.
     pub recovered_len: u64,
-    /// Bytes after the last complete record (a cut record, or a broken tail).
+    /// Bytes not recovered: bad chunks, skipped regions and the tail after the last
+    /// complete record (a cut record, or a broken tail).
     pub lost_bytes: u64,
+    /// Bytes after the last complete record.
+    pub tail_bytes: u64,
     /// Chunks whose messages were recovered.
     pub complete_chunks: usize,
     /// Messages recovered.
     pub recovered_messages: usize,
     /// Complete chunks whose contents could not be used (their messages are lost).
     pub bad_chunks: Vec<BadChunk>,
+    /// Regions skipped because no record could be read there.
+    pub skipped: Vec<SkippedRegion>,
     /// The chunk cut by the end of the input, if the lost bytes begin with one.
     pub cut_chunk: Option<CutChunk>,
     /// Opcode of the record cut by the end of the input, if any bytes of one remain.
@@ -68,14 +90,36 @@ pub struct RecoveryReport {
     pub footer: bool,
     /// Whether the closing magic was read: the file is whole.
     pub end_magic: bool,
-    /// The reader's error that ended the scan (`None` when the file is whole).
+    /// Why the walk did not reach the closing magic (`None` when it did).
     pub stopped_by: Option<String>,
 }
 
 impl RecoveryReport {
     /// Whether the whole file was read and nothing was lost.
     pub fn is_whole(&self) -> bool {
-        self.end_magic && self.lost_bytes == 0 && self.bad_chunks.is_empty()
+        self.end_magic && self.lost_bytes == 0 && self.bad_chunks.is_empty() && self.skipped.is_empty()
+    }
+
+    /// One line on what was lost: bytes, bad chunks with their log times, skipped regions.
+    pub fn loss(&self) -> String {
+        let mut parts = vec![format!("{} of {} bytes lost", self.lost_bytes, self.file_len)];
+        for c in &self.bad_chunks {
+            parts.push(format!(
+                "chunk at offset {} ({} bytes, log times {:.3}..{:.3} s) unusable: {}",
+                c.offset,
+                c.len,
+                c.log_times.0 as f64 * 1e-9,
+                c.log_times.1 as f64 * 1e-9,
+                c.problem
+            ));
+        }
+        for r in &self.skipped {
+            parts.push(format!("{} bytes skipped at offset {}: {}", r.len, r.offset, r.problem));
+        }
+        if self.tail_bytes > 0 {
+            parts.push(format!("{} bytes after the last complete record at offset {}", self.tail_bytes, self.recovered_len));
+        }
+        parts.join("; ")
     }
 }
 
@@ -147,28 +191,128 @@ fn decode_chunk(
     Ok(messages)
 }
 
+/// A whole record at `at`: opcode, body and the offset past it; `None` if its prefix or
+/// body runs past the end of the bytes.
+fn record_at(bytes: &[u8], at: usize) -> Option<(u8, &[u8], usize)> {
+    let prefix = bytes.get(at..at.checked_add(RECORD_PREFIX as usize)?)?;
+    let len = usize::try_from(u64::from_le_bytes(prefix[1..].try_into().ok()?)).ok()?;
+    let start = at + RECORD_PREFIX as usize;
+    let end = start.checked_add(len)?;
+    Some((prefix[0], bytes.get(start..end)?, end))
+}
+
+/// Whether a record of `opcode` reads whole from `body`: the test for where a damaged region
+/// ends. A chunk must decode and pass its CRC; other records must parse within their length.
+fn reads_whole(opcode: u8, body: &[u8]) -> bool {
+    match opcode {
+        op::CHUNK => crate::chunk::chunk_records(body).is_ok(),
+        op::HEADER..=op::DATA_END => crate::bounds::parse_record(opcode, body).is_ok(),
+        _ => false,
+    }
+}
+
+/// The first offset after `from` where a record reads whole, if any.
+fn next_whole_record(bytes: &[u8], from: usize) -> Option<usize> {
+    (from..bytes.len()).find(|&at| record_at(bytes, at).is_some_and(|(opcode, body, _)| reads_whole(opcode, body)))
+}
+
+/// What the walk collects.
+#[derive(Default)]
+struct Found {
+    acc: ChannelAccumulator<'static>,
+    channel_ids: BTreeSet<u16>,
+    messages: Vec<Message<'static>>,
+    metadata: Vec<Metadata>,
+    attachments: Vec<RecoveredAttachment>,
+}
+
+/// What became of one whole record.
+enum Outcome {
+    /// Used (or rightly ignored).
+    Used,
+    /// A chunk that does not decode: skipped whole.
+    BadChunk(String),
+    /// Not a record at all: the walk resynchronises.
+    Malformed(String),
+}
+
+/// Uses one whole record.
+fn use_record(opcode: u8, body: &[u8], report: &mut RecoveryReport, found: &mut Found) -> Outcome {
+    match opcode {
+        op::CHUNK => match decode_chunk(body, &mut found.acc, &mut found.channel_ids) {
+            Ok(mut m) => {
+                report.complete_chunks += 1;
+                found.messages.append(&mut m);
+                Outcome::Used
+            }
+            Err(e) => Outcome::BadChunk(e.to_string()),
+        },
+        // Reserved opcode: what zeroed bytes read as.
+        0x00 => Outcome::Malformed("opcode 0x00 is reserved; expected a record".into()),
+        // Private records (>= 0x80) are skipped, as the specification says; other unknown
+        // opcodes are not written by any MCAP version.
+        o if o > op::DATA_END && o < 0x80 => Outcome::Malformed(format!("unknown opcode 0x{o:02x}")),
+        o if o >= 0x80 => Outcome::Used,
+        _ => match crate::bounds::parse_record(opcode, body) {
+            Err(e) => Outcome::Malformed(e.to_string()),
+            Ok(record) => {
+                match record {
+                    Record::DataEnd(_) => report.data_end = true,
+                    Record::Footer(_) => report.footer = true,
+                    Record::ChunkIndex(_)
+                    | Record::AttachmentIndex(_)
+                    | Record::MetadataIndex(_)
+                    | Record::Statistics(_)
+                    | Record::SummaryOffset(_) => report.summary = true,
+                    // Schemas and channels repeat in the summary; definitions outside chunks
+                    // are kept, and conflicting ones are ignored (the first wins).
+                    Record::Schema { header, data } if !report.data_end => {
+                        let _ = found.acc.add_schema_from_slice(header, &data);
+                    }
+                    Record::Channel(c) if !report.data_end => {
+                        let id = c.id;
+                        if found.acc.add_channel(c).is_ok() {
+                            found.channel_ids.insert(id);
+                        }
+                    }
+                    Record::Schema { .. } | Record::Channel(_) => report.summary = true,
+                    // A message whose channel is unknown is dropped.
+                    Record::Message { header, data } => {
+                        if let Ok(m) = crate::chunk::linked(&found.acc, header, data) {
+                            found.messages.push(m);
+                        }
+                    }
+                    Record::Metadata(m) => found.metadata.push(m),
+                    Record::Attachment { header, data, .. } => found.attachments.push(RecoveredAttachment {
+                        name: header.name,
+                        media_type: header.media_type,
+                        data: data.into_owned(),
+                    }),
+                    _ => {}
+                }
+                Outcome::Used
+            }
+        },
+    }
+}
+
+/// The log times a chunk's header declares (its first two fields).
+fn chunk_log_times(body: &[u8]) -> (u64, u64) {
+    let u64_at = |at: usize| body.get(at..at + 8).map_or(0, |b| u64::from_le_bytes(b.try_into().unwrap_or([0; 8])));
+    (u64_at(0), u64_at(8))
+}
+
 /// Recovers what bytes in memory hold; `label` names them. Never panics on any input.
 pub fn recover_bytes(label: &str, bytes: &[u8]) -> RecoveredFile {
-    let mut reader = LinearReader::new_with_options(
-        LinearReaderOptions::default()
-            // Whole chunk records only: a chunk cut by the end is not read into.
-            .with_emit_chunks(true)
-            // No record can be longer than the file; a corrupt length fails at once.
-            .with_record_length_limit(bytes.len()),
-    );
-    let mut acc: ChannelAccumulator<'static> = ChannelAccumulator::default();
-    let mut channel_ids = BTreeSet::new();
-    let mut rest = bytes;
-    // Offset just past the last complete record (or the opening magic, which the reader
-    // checks before it yields any record).
-    let mut offset: u64 = if bytes.starts_with(MAGIC) { MAGIC.len() as u64 } else { 0 };
     let mut report = RecoveryReport {
         file_len: bytes.len() as u64,
         recovered_len: 0,
         lost_bytes: 0,
+        tail_bytes: 0,
         complete_chunks: 0,
         recovered_messages: 0,
         bad_chunks: Vec::new(),
+        skipped: Vec::new(),
         cut_chunk: None,
         cut_record_opcode: None,
         data_end: false,
@@ -177,94 +321,76 @@ pub fn recover_bytes(label: &str, bytes: &[u8]) -> RecoveredFile {
         end_magic: false,
         stopped_by: None,
     };
-    let mut messages = Vec::new();
-    let mut metadata = Vec::new();
-    let mut attachments = Vec::new();
-    loop {
-        let Some(event) = reader.next_event() else {
-            // The reader ends only after the closing magic.
+    let mut found = Found::default();
+    // Offset just past the last complete record (or the opening magic).
+    let mut at = 0usize;
+    if bytes.starts_with(MAGIC) {
+        at = MAGIC.len();
+        report.recovered_len = at as u64;
+    } else {
+        report.stopped_by = Some(McapError::BadMagic.to_string());
+    }
+    while report.stopped_by.is_none() {
+        if report.footer && bytes[at..] == *MAGIC {
             report.end_magic = true;
-            offset += MAGIC.len() as u64;
+            at = bytes.len();
+            report.recovered_len = at as u64;
             break;
-        };
-        match event {
-            Err(e) => {
-                report.stopped_by = Some(e.to_string());
-                break;
-            }
-            Ok(LinearReadEvent::ReadRequest(need)) => {
-                let n = need.min(rest.len());
-                reader.insert(n).copy_from_slice(&rest[..n]);
-                reader.notify_read(n);
-                rest = &rest[n..];
-            }
-            Ok(LinearReadEvent::Record { opcode, data }) => {
-                let record_offset = offset;
-                offset += RECORD_PREFIX + data.len() as u64;
-                match opcode {
-                    op::CHUNK => match decode_chunk(data, &mut acc, &mut channel_ids) {
-                        Ok(mut m) => {
-                            report.complete_chunks += 1;
-                            messages.append(&mut m);
-                        }
-                        Err(e) => report.bad_chunks.push(BadChunk { offset: record_offset, problem: e.to_string() }),
-                    },
-                    op::DATA_END => report.data_end = true,
-                    op::FOOTER => report.footer = true,
-                    op::CHUNK_INDEX | op::ATTACHMENT_INDEX | op::METADATA_INDEX | op::STATISTICS | op::SUMMARY_OFFSET => {
-                        report.summary = true
-                    }
-                    _ => {
-                        // Schemas and channels repeat in the summary; definitions outside
-                        // chunks are kept, and conflicting ones are ignored (the first wins).
-                        match crate::bounds::parse_record(opcode, data) {
-                            Ok(Record::Schema { header, data }) if !report.data_end => {
-                                let _ = acc.add_schema_from_slice(header, &data);
-                            }
-                            Ok(Record::Channel(c)) if !report.data_end => {
-                                let id = c.id;
-                                if acc.add_channel(c).is_ok() {
-                                    channel_ids.insert(id);
-                                }
-                            }
-                            Ok(Record::Schema { .. } | Record::Channel(_)) => report.summary = true,
-                            Ok(Record::Message { header, data }) => {
-                                // A message whose channel is unknown is dropped.
-                                if let Ok(m) = crate::chunk::linked(&acc, header, data) {
-                                    messages.push(m);
-                                }
-                            }
-                            Ok(Record::Metadata(m)) => metadata.push(m),
-                            Ok(Record::Attachment { header, data, .. }) => attachments.push(RecoveredAttachment {
-                                name: header.name,
-                                media_type: header.media_type,
-                                data: data.into_owned(),
-                            }),
-                            Ok(_) => {}
-                            Err(e) => {
-                                report.stopped_by = Some(format!("record at offset {record_offset}: {e}"));
-                                break;
-                            }
-                        }
-                    }
+        }
+        if at == bytes.len() {
+            report.stopped_by = Some(McapError::UnexpectedEof.to_string());
+            break;
+        }
+        let problem = match record_at(bytes, at) {
+            Some((opcode, body, end)) => match use_record(opcode, body, &mut report, &mut found) {
+                Outcome::Used => {
+                    at = end;
+                    report.recovered_len = at as u64;
+                    continue;
                 }
+                Outcome::BadChunk(problem) => {
+                    let len = (end - at) as u64;
+                    report.bad_chunks.push(BadChunk { offset: at as u64, len, log_times: chunk_log_times(body), problem });
+                    report.lost_bytes += len;
+                    at = end;
+                    report.recovered_len = at as u64;
+                    continue;
+                }
+                Outcome::Malformed(problem) => problem,
+            },
+            None => "record longer than the bytes left".to_string(),
+        };
+        match next_whole_record(bytes, at + 1) {
+            Some(next) => {
+                report.skipped.push(SkippedRegion { offset: at as u64, len: (next - at) as u64, problem });
+                report.lost_bytes += (next - at) as u64;
+                at = next;
             }
+            // Nothing reads whole after it: a cut or broken tail.
+            None => report.stopped_by = Some(format!("record at offset {at}: {problem}")),
         }
     }
-    report.recovered_len = offset;
-    report.lost_bytes = report.file_len - offset.min(report.file_len);
+    report.tail_bytes = report.file_len - report.recovered_len;
+    report.lost_bytes += report.tail_bytes;
     // A cut record: the bytes after the last complete one (offset 0: the magic is cut or bad).
-    if report.lost_bytes > 0 && offset > 0 {
-        let tail = &bytes[offset as usize..];
+    if report.tail_bytes > 0 && report.recovered_len > 0 {
+        let tail = &bytes[report.recovered_len as usize..];
         report.cut_record_opcode = tail.first().copied();
         if tail[0] == op::CHUNK {
-            report.cut_chunk = Some(cut_chunk(offset, tail));
+            report.cut_chunk = Some(cut_chunk(report.recovered_len, tail));
         }
     }
-    report.recovered_messages = messages.len();
+    report.recovered_messages = found.messages.len();
     // Every channel defined, with or without messages (the layout checks for every topic).
-    let channels: Vec<Arc<Channel<'static>>> = channel_ids.iter().filter_map(|&id| acc.get(id)).collect();
-    RecoveredFile { label: label.to_string(), report, channels, messages, metadata, attachments }
+    let channels: Vec<Arc<Channel<'static>>> = found.channel_ids.iter().filter_map(|&id| found.acc.get(id)).collect();
+    RecoveredFile {
+        label: label.to_string(),
+        report,
+        channels,
+        messages: found.messages,
+        metadata: found.metadata,
+        attachments: found.attachments,
+    }
 }
 
 impl RecoveredFile {

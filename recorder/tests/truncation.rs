@@ -124,8 +124,52 @@ fn a_damaged_chunk_is_reported_and_the_others_recovered() {
     assert_eq!(r.report.bad_chunks[0].offset, victim.chunk_start_offset);
     assert_eq!(r.report.complete_chunks, summary.chunk_indexes.len() - 1);
     assert_eq!(r.report.recovered_messages, per_chunk.iter().sum::<usize>() - per_chunk[3]);
-    assert!(!r.report.is_whole() && r.report.end_magic && r.report.lost_bytes == 0);
+    // The chunk's bytes are lost, and only them (issue 16, item 8: this said 0 bytes lost).
+    assert!(!r.report.is_whole() && r.report.end_magic);
+    assert_eq!(r.report.bad_chunks[0].len, victim.chunk_length);
+    assert_eq!(r.report.lost_bytes, victim.chunk_length);
+    assert_eq!(r.report.bad_chunks[0].log_times, (victim.message_start_time, victim.message_end_time));
     // Its frames are gone, so the recording is not complete.
+    assert_eq!(r.to_recording().unwrap().status, RecordingStatus::Unfinished);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 16, item 8: a zeroed 4 KiB region stopped recovery at the first bad chunk (the
+/// intact chunks after it were dropped) and was reported as "0 bytes lost".
+#[test]
+fn a_zeroed_region_loses_only_the_chunks_it_touches() {
+    let dir = common::scratch_dir("zeroed");
+    let path = dir.join("z.mcap");
+    write_demonstration_with(&path, &sample_demonstration(23, 2000), &WriteSettings { chunk_size: 24 * 1024, ..WriteSettings::default() })
+        .unwrap();
+    let mut bytes = std::fs::read(&path).unwrap();
+    let summary = Summary::read(&bytes).unwrap().unwrap();
+    let chunks = &summary.chunk_indexes;
+    assert!(chunks.len() >= 10);
+    let per_chunk: Vec<usize> = chunks.iter().map(|c| summary.stream_chunk(&bytes, c).unwrap().count()).collect();
+    let start = (chunks[3].chunk_start_offset + chunks[3].chunk_length / 2) as usize;
+    let end = start + 4096;
+    bytes[start..end].fill(0);
+    let touched: Vec<usize> = (0..chunks.len())
+        .filter(|&i| {
+            let (s, e) = (chunks[i].chunk_start_offset as usize, (chunks[i].chunk_start_offset + chunks[i].chunk_length) as usize);
+            s < end && start < e
+        })
+        .collect();
+    let r = recover_bytes("zeroed", &bytes);
+    let expected: usize = (0..chunks.len()).filter(|i| !touched.contains(i)).map(|i| per_chunk[i]).sum();
+    assert_eq!(r.report.recovered_messages, expected, "{}", r.report.loss());
+    assert_eq!(r.report.complete_chunks, chunks.len() - touched.len());
+    assert!(r.report.end_magic && !r.report.is_whole());
+    // What is lost lies between the first touched chunk's start and the first intact
+    // chunk's start after the region, and covers the zeroed bytes.
+    let first = chunks[touched[0]].chunk_start_offset;
+    let next = chunks[touched[touched.len() - 1] + 1].chunk_start_offset;
+    assert!(r.report.lost_bytes >= 4096 && r.report.lost_bytes <= next - first, "{}", r.report.loss());
+    for s in &r.report.skipped {
+        assert!(s.offset >= first && s.offset + s.len <= next, "{s:?}");
+    }
+    assert!(r.report.loss().contains(&format!("{} of {} bytes lost", r.report.lost_bytes, bytes.len())));
     assert_eq!(r.to_recording().unwrap().status, RecordingStatus::Unfinished);
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -87,3 +87,38 @@ fn a_motion_that_starts_in_contact_and_slides_into_a_surface_is_caught() {
     let along = s * Isometry3::translation(-0.00099, 0.0, 0.030);
     assert!(cs.motion_free(&rubbing, &along));
 }
+
+/// Issue 16, item 14: the scene check's sort and sweep finds exactly the pairs that testing
+/// every pair finds, on the default scene with some objects moved into others.
+#[test]
+fn the_sweep_finds_the_same_penetrating_pairs_as_all_pairs() {
+    use slhap_sim::geometry::collider_parts;
+    use slhap_sim::query::{penetrating_pairs, penetration_between};
+    let mut scene = slhap_sim::Scene::default_scene().unwrap();
+    let n = scene.objects.len();
+    // Nut 1 into nut 2, the tire onto the right hub, a stud 3 mm sideways.
+    let find = |name: &str| scene.objects.iter().position(|o| o.name == name).unwrap();
+    let (nut1, nut2, tire, right, stud) = (find("nut 1"), find("nut 2"), find("tire"), find("right hub"), find("left hub stud 1"));
+    scene.objects[nut1].pose = scene.objects[nut2].pose;
+    scene.objects[nut1].pose.translation.vector.x += 0.004;
+    scene.objects[tire].pose = scene.objects[right].pose;
+    scene.objects[stud].pose.translation.vector.y += 0.003;
+    let parts: Vec<_> = scene.objects.iter().map(|o| collider_parts(&o.shape)).collect();
+    let mut expected = Vec::new();
+    for i in 0..n {
+        for j in i + 1..n {
+            let d = penetration_between(&parts[i], &scene.objects[i].pose, &parts[j], &scene.objects[j].pose);
+            if d > 0.0 {
+                expected.push((i, j, d));
+            }
+        }
+    }
+    let placed: Vec<_> = scene.objects.iter().zip(&parts).map(|(o, p)| (p.as_slice(), &o.pose)).collect();
+    let got = penetrating_pairs(&placed);
+    assert!(expected.len() >= 3, "{expected:?}");
+    assert_eq!(got.len(), expected.len(), "{got:?} vs {expected:?}");
+    for (g, e) in got.iter().zip(&expected) {
+        assert_eq!((g.0, g.1), (e.0, e.1));
+        assert!((g.2 - e.2).abs() < 1e-9, "{g:?} vs {e:?}");
+    }
+}

@@ -1,5 +1,6 @@
-//! `slhap bench physics`: physics steps per second of the default scene,
-//! idle and with the youBot's arm moving, single thread, median of runs.
+//! `slhap bench`: physics steps per second of the default scene, idle and with the
+//! youBot's arm moving (single thread, median of runs); demonstration generation; and the
+//! scene check of many objects beside its all-pairs baseline.
 
 use clap::Subcommand;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -37,6 +38,16 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// `scene check` of a grid of N nuts: the sort-and-sweep overlap check beside the
+    /// all-pairs check it replaced, in the same process.
+    SceneCheck {
+        /// Nuts in the grid.
+        #[arg(long, default_value_t = 2000)]
+        nuts: usize,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 /// Runs a benchmark.
@@ -46,6 +57,7 @@ pub fn run(cmd: BenchCommand) -> anyhow::Result<()> {
             physics(scene.as_deref(), runs.clamp(1, 50), seconds.clamp(0.1, 120.0), json)
         }
         BenchCommand::Generation { users, seed, json } => generation(users.clamp(1, 100), seed, json),
+        BenchCommand::SceneCheck { nuts, json } => scene_check(nuts.clamp(1, 100_000), json),
     }
 }
 
@@ -163,5 +175,67 @@ fn generation(users: usize, seed: u64, json: bool) -> anyhow::Result<()> {
         println!("  speed-up of {cores} threads over 1: {s:.2}");
     }
     println!("MCAP writing: {} files, {:.1} MB in {:.2} s = {:.0} MB/s", demos.len(), bytes as f64 / 1e6, wall, bytes as f64 / 1e6 / wall);
+    Ok(())
+}
+
+/// A floor and `nuts` nuts 30 mm apart on a square grid, none touching.
+fn nut_grid(nuts: usize) -> String {
+    let side = (nuts as f64).sqrt().ceil() as usize;
+    let mut text = String::from("name = \"nut grid\"\n[[object]]\nname = \"floor\"\nkind = \"floor\"\nsize = [4.0, 4.0]\n");
+    for k in 0..nuts {
+        let (x, y) = ((k % side) as f64 * 0.03 - 1.5, (k / side) as f64 * 0.03 - 1.5);
+        text.push_str(&format!(
+            "[[object]]\nname = \"nut {}\"\nkind = \"nut\"\npose = {{ xyz = [{x:.3}, {y:.3}, 0.0] }}\n\
+             across_flats = 0.017\nheight = 0.020\nbore = 0.014\nchamfer = 0.001\nmass = 0.005\n",
+            k + 1
+        ));
+    }
+    text
+}
+
+fn scene_check(nuts: usize, json: bool) -> anyhow::Result<()> {
+    use slhap_sim::geometry::collider_parts;
+    use slhap_sim::query::penetration_between;
+    let text = nut_grid(nuts);
+    let t = std::time::Instant::now();
+    let scene = slhap_sim::Scene::from_toml(&text, "nut grid", std::path::Path::new("."))?;
+    let load = t.elapsed().as_secs_f64();
+    // Every 50th nut moved 5 mm from its neighbour, so both checks have overlaps to find.
+    let mut scene = scene;
+    for k in (2..scene.objects.len()).step_by(50) {
+        let mut pose = scene.objects[k - 1].pose;
+        pose.translation.vector.x += 0.005;
+        scene.objects[k].pose = pose;
+    }
+    // The baseline: every pair through penetration_between, as the check did before.
+    let t = std::time::Instant::now();
+    let parts: Vec<_> = scene.objects.iter().map(|o| collider_parts(&o.shape)).collect();
+    let mut touching = 0usize;
+    for i in 0..parts.len() {
+        for j in i + 1..parts.len() {
+            if penetration_between(&parts[i], &scene.objects[i].pose, &parts[j], &scene.objects[j].pose) > 0.0 {
+                touching += 1;
+            }
+        }
+    }
+    let all_pairs = t.elapsed().as_secs_f64();
+    let t = std::time::Instant::now();
+    let placed: Vec<_> = scene.objects.iter().zip(&parts).map(|(o, p)| (p.as_slice(), &o.pose)).collect();
+    let swept = slhap_sim::query::penetrating_pairs(&placed).len();
+    let sweep = t.elapsed().as_secs_f64();
+    anyhow::ensure!(swept == touching, "the sweep found {swept} penetrating pairs, all pairs {touching}");
+    if json {
+        println!(
+            "{}",
+            serde_json::json!({"nuts": nuts, "load_seconds": load, "all_pairs_seconds": all_pairs, "sweep_seconds": sweep,
+                "speed_up": all_pairs / sweep, "penetrating_pairs": swept})
+        );
+    } else {
+        println!("scene check of {nuts} nuts: load and check {load:.3} s");
+        println!(
+            "  overlap check: all pairs {all_pairs:.3} s, sort and sweep {sweep:.4} s ({:.0}x); {swept} penetrating pairs found by both",
+            all_pairs / sweep
+        );
+    }
     Ok(())
 }

@@ -10,5 +10,5 @@ mod world_queries;
 
 pub use collision_scene::{CollisionScene, Hit};
 pub(crate) use penetration::{Piece, piece_depth};
-pub use penetration::{penetration_between, signed_distance_between};
+pub use penetration::{penetrating_pairs, penetration_between, signed_distance_between};
 pub use world_queries::{DEFAULT_TOLERANCE, Exclusions};

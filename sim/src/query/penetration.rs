@@ -83,6 +83,39 @@ pub fn penetration_between(parts_a: &[ColliderPart], pose_a: &Isometry3<f64>, pa
     }
 }
 
+/// Every pair of objects (each its parts and SI pose) that penetrate each other, as
+/// `(i, j, depth in m)` with `i < j`, in order of `(i, j)`. Each object's pieces are placed
+/// once, and only pairs whose bounding boxes meet are tested (sort and sweep along x), so
+/// a scene of 2,000 nuts is checked in about the time of its pieces, not of its 2 million
+/// pairs.
+pub fn penetrating_pairs(objects: &[(&[ColliderPart], &Isometry3<f64>)]) -> Vec<(usize, usize, f64)> {
+    let placed: Vec<Vec<Piece<'_>>> = objects.iter().map(|(parts, pose)| pieces(parts, &pose_to_world(pose))).collect();
+    let boxes: Vec<Option<Aabb>> = placed.iter().map(|p| merged(p)).collect();
+    let mut order: Vec<usize> = (0..objects.len()).filter(|&i| boxes[i].is_some()).collect();
+    let min_x = |i: usize| boxes[i].map_or(f32::INFINITY, |b| b.mins.x);
+    order.sort_by(|&a, &b| min_x(a).total_cmp(&min_x(b)).then(a.cmp(&b)));
+    let mut pairs = Vec::new();
+    for (k, &i) in order.iter().enumerate() {
+        let Some(bi) = boxes[i] else { continue };
+        for &j in &order[k + 1..] {
+            let Some(bj) = boxes[j] else { continue };
+            if bj.mins.x > bi.maxs.x {
+                break;
+            }
+            if bi.intersects(&bj) {
+                // In index order: parry's contact depth of a pair is not exactly symmetric.
+                let (a, b) = (i.min(j), i.max(j));
+                let depth = len_from_world(max_depth(&placed[a], &placed[b]));
+                if depth > 0.0 {
+                    pairs.push((a, b, depth));
+                }
+            }
+        }
+    }
+    pairs.sort_by(|a, b| (a.0, a.1).cmp(&(b.0, b.1)));
+    pairs
+}
+
 pub(crate) fn merged(p: &[Piece]) -> Option<Aabb> {
     let mut it = p.iter();
     let first = it.next()?.aabb;

@@ -450,25 +450,22 @@ fn robot(ctx: &Ctx, p: &FieldPath, r: &super::schema::RobotFile, source: &Source
 /// Refuses scenes in which two fixed bodies overlap, or a movable object
 /// starts inside another body.
 fn check_overlaps(ctx: &Ctx, scene: &Scene) -> Result<(), SceneError> {
-    let parts: Vec<_> = scene.objects.iter().map(|o| (crate::geometry::collider_parts(&o.shape), &o.pose)).collect();
-    let n = scene.objects.len();
-    for i in 0..n {
-        for j in i + 1..n {
-            let (a, b) = (&scene.objects[i], &scene.objects[j]);
-            let related = a.parent == Some(ObjectId(j)) || b.parent == Some(ObjectId(i));
-            if related {
-                continue;
-            }
-            let depth = crate::query::penetration_between(&parts[i].0, parts[i].1, &parts[j].0, parts[j].1);
-            let tolerance = if a.is_dynamic() || b.is_dynamic() { 5.0 * OVERLAP_TOLERANCE } else { OVERLAP_TOLERANCE };
-            if depth > tolerance {
-                let what = if a.is_dynamic() || b.is_dynamic() { "bodies" } else { "static bodies" };
-                let path = FieldPath::default().key("object").index(j).key("pose");
-                return Err(ctx.err(
-                    &path,
-                    format!("{what} `{}` and `{}` overlap by {:.2} mm; expected them apart or touching", a.name, b.name, depth * 1000.0),
-                ));
-            }
+    let parts: Vec<_> = scene.objects.iter().map(|o| crate::geometry::collider_parts(&o.shape)).collect();
+    let placed: Vec<_> = scene.objects.iter().zip(&parts).map(|(o, p)| (p.as_slice(), &o.pose)).collect();
+    for (i, j, depth) in crate::query::penetrating_pairs(&placed) {
+        let (a, b) = (&scene.objects[i], &scene.objects[j]);
+        let related = a.parent == Some(ObjectId(j)) || b.parent == Some(ObjectId(i));
+        if related {
+            continue;
+        }
+        let tolerance = if a.is_dynamic() || b.is_dynamic() { 5.0 * OVERLAP_TOLERANCE } else { OVERLAP_TOLERANCE };
+        if depth > tolerance {
+            let what = if a.is_dynamic() || b.is_dynamic() { "bodies" } else { "static bodies" };
+            let path = FieldPath::default().key("object").index(j).key("pose");
+            return Err(ctx.err(
+                &path,
+                format!("{what} `{}` and `{}` overlap by {:.2} mm; expected them apart or touching", a.name, b.name, depth * 1000.0),
+            ));
         }
     }
     Ok(())
