@@ -4,6 +4,7 @@
 mod args;
 mod commands;
 mod interrupt;
+mod output;
 mod pipeline;
 mod plots;
 mod progress;
@@ -103,6 +104,20 @@ impl std::fmt::Display for UsageError {
 
 impl std::error::Error for UsageError {}
 
+/// `command` and every subcommand below it take a negative number as a value, so
+/// `--users -1` is refused as an invalid number of users, not as an unknown argument `-1`.
+fn negative_numbers_are_values(command: clap::Command) -> clap::Command {
+    let names: Vec<String> = command.get_subcommands().map(|c| c.get_name().to_string()).collect();
+    names.iter().fold(command.allow_negative_numbers(true), |c, n| c.mut_subcommand(n, negative_numbers_are_values))
+}
+
+/// The parsed command line; a usage error exits with clap's message and status 2.
+fn parse_arguments() -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    let matches = negative_numbers_are_values(Cli::command()).get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 fn main() -> ExitCode {
     // Die quietly when stdout is a closed pipe (`slhap inspect … | head`)
     // instead of panicking on the failed print.
@@ -129,7 +144,7 @@ fn main() -> ExitCode {
         }
         default_hook(info);
     }));
-    let cli = Cli::parse();
+    let cli = parse_arguments();
     let result = match cli.command {
         Command::Scene { command } => commands::scene::run(command),
         Command::Render(a) => commands::render::run(a),

@@ -106,7 +106,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     if figures {
         let png = figs.add("scene.png", format!("the scene `{}` after {:.1} s of physics (CPU ray caster)", scene.name, a.settle))?;
         let frame = slhap_sim::render::render(&settled, &slhap_sim::render::Camera::default());
-        std::fs::write(&png, frame.image.encode_png()?).map_err(|e| anyhow::anyhow!("{}: {e}", png.display()))?;
+        crate::output::write_file("the pipeline's frame", &png, frame.image.encode_png()?)?;
     }
     stages.push(("initial state".into(), t.elapsed().as_secs_f64()));
     if !json {
@@ -167,7 +167,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let t = std::time::Instant::now();
     let (main1_catalog, session) = slhap_learning::hierarchy::learn_narrated(main1_demo, &main1_label, 1.0, seed)?;
     let htn_file = a.out.join("main1.htn.json");
-    std::fs::write(&htn_file, session.htn.to_json()).map_err(|e| anyhow::anyhow!("{}: {e}", htn_file.display()))?;
+    crate::output::write_file("the pipeline's HTN", &htn_file, session.htn.to_json())?;
     let tree_svg = a.out.join("main1_htn.svg");
     crate::plots::htn_tree::draw(&session.htn, "main1, learned from user 1's narration (simulated teacher)", false, &tree_svg)?;
     if figures {

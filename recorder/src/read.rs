@@ -32,7 +32,9 @@ pub enum ReadErrorKind {
     #[error("MCAP error: {0}")]
     Mcap(#[from] mcap::McapError),
     /// No summary section.
-    #[error("no summary section: the file is truncated or was never finished (recover it with `recover_file`)")]
+    #[error(
+        "no summary section: the file is truncated or was never finished ; its complete chunks can still be recovered (`slhap inspect` does it)"
+    )]
     NoSummary,
     /// The metadata record that makes a file a slhap recording is absent.
     #[error("no {METADATA_DEMONSTRATION} metadata: not a slhap recording")]

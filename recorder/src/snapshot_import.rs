@@ -128,6 +128,21 @@ pub enum ImportError {
         /// What it is instead.
         found: &'static str,
     },
+    /// A frame's orientation quaternion is not a unit quaternion.
+    #[error(
+        "{file}: demonstration {demo}, frame `{frame}`: the quaternion ({frame}_ox, _oy, _oz, _ow) has norm {norm}; expected a unit quaternion (norm 1 within {})",
+        slhap_sim::demonstration::QUATERNION_NORM_TOLERANCE
+    )]
+    BadQuaternion {
+        /// The file.
+        file: String,
+        /// Position in the list.
+        demo: usize,
+        /// The frame.
+        frame: String,
+        /// The norm found.
+        norm: f64,
+    },
     /// The lists have different lengths.
     #[error(
         "{initial} has {initial_len} demonstrations but {final_file} has {final_len}; each demonstration needs an initial and a final state"
@@ -167,8 +182,9 @@ pub fn is_arm_joint(feature: &str) -> bool {
 
 /// One file's demonstrations: feature name -> number, or None for null.
 fn parse_file(file: &SnapshotJson<'_>) -> Result<Vec<BTreeMap<String, Option<f64>>>, ImportError> {
-    let v: Value =
-        serde_json::from_str(file.text).map_err(|e| ImportError::InvalidJson { file: file.name.into(), problem: e.to_string() })?;
+    // A byte-order mark (files saved by some Windows editors) is not part of the JSON.
+    let text = file.text.strip_prefix('\u{feff}').unwrap_or(file.text);
+    let v: Value = serde_json::from_str(text).map_err(|e| ImportError::InvalidJson { file: file.name.into(), problem: e.to_string() })?;
     let Value::Array(items) = v else {
         return Err(ImportError::NotAList { file: file.name.into(), found: kind_of(&v) });
     };
@@ -195,11 +211,30 @@ fn parse_file(file: &SnapshotJson<'_>) -> Result<Vec<BTreeMap<String, Option<f64
     Ok(demos)
 }
 
+/// Refuses a frame whose four quaternion values are all present and do not make a unit
+/// quaternion (a lost value is reported as missing, not checked).
+fn check_quaternions(file: &str, demos: &[BTreeMap<String, Option<f64>>]) -> Result<(), ImportError> {
+    for (demo, features) in demos.iter().enumerate() {
+        for frame in features.keys().filter_map(|f| f.strip_suffix("_ow")).filter(|f| !f.is_empty()) {
+            let q: Option<Vec<f64>> =
+                ["_ox", "_oy", "_oz", "_ow"].iter().map(|s| features.get(&format!("{frame}{s}")).copied().flatten()).collect();
+            let Some(q) = q else { continue };
+            let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if !((norm - 1.0).abs() <= slhap_sim::demonstration::QUATERNION_NORM_TOLERANCE) {
+                return Err(ImportError::BadQuaternion { file: file.into(), demo, frame: frame.into(), norm });
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Imports the initial and final states as one move-demonstration recording (kind
 /// `Moves`, start and end snapshots per demonstration) and reports every lost value.
 pub fn import_snapshots(initial: &SnapshotJson<'_>, final_states: &SnapshotJson<'_>) -> Result<(Demonstration, ImportReport), ImportError> {
     let starts = parse_file(initial)?;
     let ends = parse_file(final_states)?;
+    check_quaternions(initial.name, &starts)?;
+    check_quaternions(final_states.name, &ends)?;
     if starts.len() != ends.len() {
         return Err(ImportError::LengthMismatch {
             initial: initial.name.into(),

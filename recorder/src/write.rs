@@ -41,7 +41,10 @@ pub enum WriteErrorKind {
     Io(#[from] std::io::Error),
     /// The MCAP writer failed.
     #[error("MCAP error: {0}")]
-    Mcap(#[from] mcap::McapError),
+    Mcap(mcap::McapError),
+    /// The path names a folder.
+    #[error("is a folder; expected a file name")]
+    Folder,
     /// A value handed to the writer cannot be recorded.
     #[error("{record}: {problem}")]
     BadRecord {
@@ -50,6 +53,16 @@ pub enum WriteErrorKind {
         /// What is wrong with it.
         problem: String,
     },
+}
+
+impl From<mcap::McapError> for WriteErrorKind {
+    /// An I/O error inside the MCAP writer is an I/O error: its message (a full disk) is kept.
+    fn from(e: mcap::McapError) -> WriteErrorKind {
+        match e {
+            mcap::McapError::Io(e) => WriteErrorKind::Io(e),
+            e => WriteErrorKind::Mcap(e),
+        }
+    }
 }
 
 /// Everything written before the first message: metadata, attachments, the shapes.
@@ -167,47 +180,75 @@ fn protobuf_schema<T: Encode>(topic: &str) -> Result<foxglove::Schema, WriteErro
 
 /// The default destination of a writer: a file written under its temporary name
 /// ([`temporary_path`]) and renamed into place when finished, so a reader never sees a
-/// half-written file under the final name.
+/// half-written file under the final name. After a failed write (a full disk) the
+/// temporary file is removed when the sink is dropped; dropped without a failure (a panic,
+/// an interruption) it stays, a valid MCAP up to its last complete chunk.
 pub struct FileSink {
-    file: BufWriter<File>,
+    file: Option<BufWriter<File>>,
     temp: PathBuf,
     target: PathBuf,
+    failed: bool,
 }
 
 impl FileSink {
     /// Creates the temporary file of `target`.
     pub fn create(target: &Path) -> Result<FileSink, WriteError> {
         let fail = |kind: WriteErrorKind| WriteError { file: target.to_path_buf(), kind };
+        if target.is_dir() {
+            return Err(fail(WriteErrorKind::Folder));
+        }
         let temp = temporary_path(target)
             .ok_or_else(|| fail(WriteErrorKind::BadRecord { record: "path".into(), problem: "has no file name".into() }))?;
         let file = File::create(&temp).map_err(|e| fail(e.into()))?;
-        Ok(FileSink { file: BufWriter::with_capacity(256 * 1024, file), temp, target: target.to_path_buf() })
+        Ok(FileSink { file: Some(BufWriter::with_capacity(256 * 1024, file)), temp, target: target.to_path_buf(), failed: false })
     }
 
     /// Flushes, syncs and renames the file into place; its size in bytes.
-    fn close(self) -> Result<u64, WriteError> {
-        let target = self.target;
-        let fail = |kind: WriteErrorKind| WriteError { file: target.clone(), kind };
-        let file = self.file.into_inner().map_err(|e| fail(e.into_error().into()))?;
+    fn close(mut self) -> Result<u64, WriteError> {
+        let target = self.target.clone();
+        let mut fail = |kind: WriteErrorKind| {
+            self.failed = true;
+            WriteError { file: target.clone(), kind }
+        };
+        let Some(file) = self.file.take() else { return Err(fail(WriteErrorKind::Io(std::io::ErrorKind::BrokenPipe.into()))) };
+        let file = file.into_inner().map_err(|e| fail(e.into_error().into()))?;
         file.sync_all().map_err(|e| fail(e.into()))?;
         drop(file);
         std::fs::rename(&self.temp, &target).map_err(|e| fail(e.into()))?;
         Ok(std::fs::metadata(&target).map_err(|e| fail(e.into()))?.len())
     }
+
+    fn io<T>(&mut self, op: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<T>) -> std::io::Result<T> {
+        let result = match self.file.as_mut() {
+            Some(f) => op(f),
+            None => Err(std::io::ErrorKind::BrokenPipe.into()),
+        };
+        self.failed |= result.is_err();
+        result
+    }
+}
+
+impl Drop for FileSink {
+    fn drop(&mut self) {
+        if self.failed {
+            self.file = None;
+            let _ = std::fs::remove_file(&self.temp);
+        }
+    }
 }
 
 impl Write for FileSink {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        self.file.write(buf)
+        self.io(|f| f.write(buf))
     }
     fn flush(&mut self) -> std::io::Result<()> {
-        self.file.flush()
+        self.io(|f| f.flush())
     }
 }
 
 impl Seek for FileSink {
     fn seek(&mut self, pos: std::io::SeekFrom) -> std::io::Result<u64> {
-        self.file.seek(pos)
+        self.io(|f| f.seek(pos))
     }
 }
 

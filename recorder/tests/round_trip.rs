@@ -336,3 +336,26 @@ fn byte_flips_and_cuts_never_panic_or_abort_the_reader_or_recovery() {
         let _ = rec.to_recording();
     }
 }
+
+/// Issue 16, item 10: a full disk left the `.part` file and said only "I/O error from
+/// writing"; `--out` naming a folder left `d.part` beside it. The temporary file is linked
+/// to /dev/full, where every write fails with ENOSPC.
+#[cfg(target_os = "linux")]
+#[test]
+fn a_full_disk_leaves_no_part_file_and_says_why() {
+    let dir = common::scratch_dir("full_disk");
+    let target = dir.join("full.mcap");
+    let part = dir.join("full.mcap.part");
+    std::os::unix::fs::symlink("/dev/full", &part).unwrap();
+    let e = slhap_recorder::write_demonstration(&target, &sample_demonstration(5, 400)).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("full.mcap") && e.contains("No space left on device"), "{e}");
+    assert!(std::fs::symlink_metadata(&part).is_err(), "the temporary file is removed");
+    assert!(!target.exists());
+    // A folder as the target: refused before anything is written.
+    let folder = dir.join("d");
+    std::fs::create_dir(&folder).unwrap();
+    let e = slhap_recorder::write_demonstration(&folder, &sample_demonstration(5, 10)).err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("is a folder; expected a file name"), "{e}");
+    assert!(!dir.join("d.part").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -80,3 +80,25 @@ fn a_hand_made_pair_imports_with_its_lost_values_reported() {
     assert_eq!(from_files.snapshots, demo.snapshots);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Issue 16, items 12 and 13: a byte-order mark made the file "not valid JSON at line 1
+/// column 1"; a zero or unnormalised quaternion was imported and refused only later.
+#[test]
+fn a_byte_order_mark_is_read_and_a_non_unit_quaternion_refused_on_import() {
+    let with_bom = format!("\u{feff}{INITIAL}");
+    let (_, report) =
+        import_snapshots(&SnapshotJson { name: "initial.json", text: &with_bom }, &SnapshotJson { name: "final.json", text: FINAL })
+            .unwrap();
+    assert_eq!(report.demos, 2);
+    for (q, norm) in [
+        ("0, \"base_link_oy\": 0, \"base_link_oz\": 0, \"base_link_ow\": 0", "0"),
+        ("0, \"base_link_oy\": 0, \"base_link_oz\": 0, \"base_link_ow\": 2", "2"),
+    ] {
+        let bad = FINAL.replacen("0, \"base_link_oy\": 0, \"base_link_oz\": 0, \"base_link_ow\": 1", q, 1);
+        let e = import_snapshots(&SnapshotJson { name: "initial.json", text: INITIAL }, &SnapshotJson { name: "final.json", text: &bad })
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+        assert!(e.contains("final.json: demonstration 0, frame `base_link`") && e.contains(&format!("norm {norm}")), "{e}");
+    }
+}

@@ -141,7 +141,7 @@ fn run_learn(a: LearnArgs) -> anyhow::Result<()> {
     for line in htn.outline() {
         println!("  {line}");
     }
-    std::fs::write(&a.out, htn.to_json()).with_context(|| format!("cannot write {}", a.out.display()))?;
+    crate::output::write_file("--out", &a.out, htn.to_json())?;
     println!("wrote {}", a.out.display());
     Ok(())
 }
@@ -182,7 +182,7 @@ fn run_show(a: ShowArgs) -> anyhow::Result<()> {
         println!("wrote {}", out.display());
     }
     if let Some(dot) = &a.dot {
-        std::fs::write(dot, to_dot(&htn, a.args)).with_context(|| format!("cannot write {}", dot.display()))?;
+        crate::output::write_file("--dot", dot, to_dot(&htn, a.args))?;
         println!("wrote {}", dot.display());
     }
     Ok(())
@@ -202,7 +202,7 @@ fn run_hddl(a: HddlArgs) -> anyhow::Result<()> {
     std::fs::create_dir_all(&a.out).with_context(|| format!("cannot create {}", a.out.display()))?;
     for (name, text) in [("domain.hddl", &ex.domain), ("problem.hddl", &ex.problem)] {
         let p = a.out.join(name);
-        std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))?;
+        crate::output::write_file("--out", &p, text)?;
         println!("wrote {}", p.display());
     }
     Ok(())

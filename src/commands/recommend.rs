@@ -11,7 +11,9 @@ use clap::Args;
 use serde::Serialize;
 use slhap_execute::experiments::{ExperimentOutcome, ExperimentsSpec, arena, arena_roles, move_demonstrations, run_experiments};
 use slhap_execute::moves::{ExecutionReport, execute_experiment};
-use slhap_learning::relevance::{ExperimentLabels, FrameRoles, KnowledgeBase, LabelSet, Measure, Ranking, RelevanceConfig, recommend};
+use slhap_learning::relevance::{
+    ExperimentLabels, FrameRoles, KnowledgeBase, LabelSet, Measure, Ranking, RelevanceConfig, RelevanceError, recommend,
+};
 use slhap_sim::demonstration::{self as sim_demo, MoveExperiment, NoiseParams};
 use std::collections::BTreeMap;
 use std::path::PathBuf;
@@ -135,7 +137,20 @@ pub fn run(a: RecommendArgs) -> anyhow::Result<()> {
         demos.truncate(n);
     }
     let roles = roles_of(demo, &a.roles)?;
-    let ranking = recommend(&kb, &roles, &demos, &config, measure).map_err(|e| UsageError(format!("{source}: {e}")))?;
+    let ranking = recommend(&kb, &roles, &demos, &config, measure).map_err(|e| match &e {
+        // The usual case of an imported file, whose metadata names no roles: say how to name them.
+        RelevanceError::UnmappedRole { role, .. } => {
+            let frames: std::collections::BTreeSet<&str> = demo
+                .snapshots
+                .iter()
+                .flat_map(|s| s.features.keys())
+                .filter_map(|f| slhap_recorder::snapshot_import::pose_frame(f))
+                .collect();
+            let frames: Vec<&str> = frames.into_iter().collect();
+            UsageError(format!("{source}: {e}; name it with --role {role}=FRAME (the file's frames: {})", frames.join(", ")))
+        }
+        _ => UsageError(format!("{source}: {e}")),
+    })?;
     let experiment = a.experiment.clone().or_else(|| demo.meta.extra.get("experiment").cloned());
     let lab: Option<&ExperimentLabels> = match &experiment {
         Some(name) => Some(labels.experiment(name).ok_or_else(|| {

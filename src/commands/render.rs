@@ -59,7 +59,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
     let frame = render(&world, &camera);
     let ms = t.elapsed().as_secs_f64() * 1e3;
     let png = frame.image.encode_png()?;
-    std::fs::write(&a.out, png).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", a.out.display()))?;
+    crate::output::write_file("--out", &a.out, png)?;
     println!("wrote {} ({}x{}, rendered in {ms:.0} ms)", a.out.display(), camera.width, camera.height);
     Ok(())
 }

@@ -19,9 +19,9 @@ pub fn run(a: ReportArgs) -> anyhow::Result<()> {
     let a = a.pipeline;
     let outcome = crate::pipeline::run_pipeline(&a, true)?;
     let page = a.out.join("index.html");
-    std::fs::write(&page, html(&outcome)?).map_err(|e| anyhow::anyhow!("{}: {e}", page.display()))?;
+    crate::output::write_file("--out", &page, html(&outcome)?)?;
     let json = a.out.join("report.json");
-    std::fs::write(&json, serde_json::to_string_pretty(&outcome.json)?).map_err(|e| anyhow::anyhow!("{}: {e}", json.display()))?;
+    crate::output::write_file("--out", &json, serde_json::to_string_pretty(&outcome.json)?)?;
     if a.common.json {
         println!("{}", serde_json::to_string_pretty(&outcome.json)?);
     } else {

@@ -54,9 +54,9 @@ pub fn run(a: TeachArgs) -> anyhow::Result<()> {
             println!("{l}");
         }
         match reply {
-            Reply::Save { json, .. } => match std::fs::write(&a.out, json) {
+            Reply::Save { json, .. } => match crate::output::write_file("--out", &a.out, json) {
                 Ok(()) => println!("Saved to {}.", a.out.display()),
-                Err(e) => println!("I could not save to {}: {e}", a.out.display()),
+                Err(e) => println!("I could not save: {e:#}"),
             },
             Reply::Quit => break,
             Reply::Say(_) | Reply::NotUnderstood(_) => {}

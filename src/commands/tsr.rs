@@ -37,7 +37,7 @@ pub fn run_learn(a: LearnTsrArgs) -> anyhow::Result<()> {
         "primitive": p.name(), "call": case.call, "source": case.source, "frame": format!("{} (reference object)", case.call.reference),
         "poses": case.trajectory.len(), "learning_seconds": l.seconds, "ratios": l.ratios, "tsr": l.tsr,
     });
-    std::fs::write(&a.out, serde_json::to_string_pretty(&json)?).map_err(|e| anyhow::anyhow!("cannot write {}: {e}", a.out.display()))?;
+    crate::output::write_file("--out", &a.out, serde_json::to_string_pretty(&json)?)?;
     println!("{} from {} ({} poses): learned in {:.2} s", case.call, case.source, case.trajectory.len(), l.seconds);
     println!("  pose constraint: free axes (roll, pitch, yaw) = {:?}", l.tsr.pose.free);
     for g in &l.tsr.guiding {

@@ -34,11 +34,12 @@ pub fn std_dev(values: &[f64], mean: f64, convention: StdConvention) -> f64 {
 }
 
 /// Z-normalises `window` into `out` (same length): `(x - mean) / sd`, or all zeros when
-/// `sd < threshold`. Returns `false` in the zero case.
+/// `sd < threshold` or the window is constant. Returns `false` in the zero case.
 pub fn znorm_into(window: &[f64], threshold: f64, convention: StdConvention, out: &mut [f64]) -> bool {
     let m = mean(window);
     let sd = std_dev(window, m, convention);
-    if sd < threshold {
+    // A constant window has no shape: flat even with threshold 0 (0/0 would be NaN).
+    if sd < threshold || sd == 0.0 {
         out.iter_mut().for_each(|o| *o = 0.0);
         return false;
     }
@@ -73,6 +74,13 @@ mod tests {
         assert!((sd - 0.317250).abs() < 1e-6, "sd {sd}");
         let sd_sample = std_dev(&s[..16], m, StdConvention::Sample);
         assert!((sd_sample - sd * (16.0f64 / 15.0).sqrt()).abs() < 1e-12);
+    }
+
+    /// Issue 16, item 13: threshold 0 turned a constant window into NaN (read as letter a).
+    #[test]
+    fn a_constant_window_is_flat_even_with_threshold_zero() {
+        let z = znorm(&[2.5; 8], 0.0, StdConvention::Population);
+        assert_eq!(z, vec![0.0; 8]);
     }
 
     #[test]

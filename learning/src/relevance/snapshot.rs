@@ -107,7 +107,7 @@ impl<'a> SnapshotReader<'a> {
         let w = self.value(&format!("{frame}_ow"), feature)?;
         let q = Quaternion::new(w, x, y, z);
         let norm = q.norm();
-        if (norm - 1.0).abs() > 0.1 {
+        if !((norm - 1.0).abs() <= slhap_sim::demonstration::QUATERNION_NORM_TOLERANCE) {
             return Err(RelevanceError::BadQuaternion { at: self.at, frame: frame.to_string(), norm, feature: feature.to_string() });
         }
         Ok(UnitQuaternion::from_quaternion(q))

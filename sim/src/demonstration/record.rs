@@ -223,6 +223,10 @@ pub enum SnapshotPhase {
     End,
 }
 
+/// How far from 1 the norm of a snapshot's orientation quaternion (`<frame>_ox.._ow`) may
+/// be: a recorder's rounding, not a zero or unnormalised quaternion.
+pub const QUATERNION_NORM_TOLERANCE: f64 = 0.1;
+
 /// A feature snapshot: named numbers, `None` for a lost marker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FeatureSnapshot {

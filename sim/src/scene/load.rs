@@ -22,6 +22,8 @@ pub const DEFAULT_FRICTION: f64 = 0.5;
 pub const MIN_MAGNITUDE: f64 = 1e-6;
 /// The largest size or mass a scene may give (m or kg).
 pub const MAX_MAGNITUDE: f64 = 1e4;
+/// The longest name of a scene or an object (characters).
+pub const MAX_NAME_CHARS: usize = 100;
 /// The largest coordinate of a pose (m).
 pub const MAX_POSITION: f64 = 1e3;
 
@@ -88,6 +90,18 @@ impl Ctx<'_> {
         SceneError::new(self.file, locate(self.text, path), path.to_string(), message)
     }
 
+    /// A name is spoken in narration and written into recordings as a frame name: no
+    /// control characters (a NUL, a line break) and at most [`MAX_NAME_CHARS`] characters.
+    fn printable(&self, path: &FieldPath, name: &str) -> Result<(), SceneError> {
+        if let Some(c) = name.chars().find(|c| c.is_control()) {
+            return Err(self.err(path, format!("the name contains the control character {:?}; expected printable text", c)));
+        }
+        if name.chars().count() > MAX_NAME_CHARS {
+            return Err(self.err(path, format!("the name has {} characters; expected at most {MAX_NAME_CHARS}", name.chars().count())));
+        }
+        Ok(())
+    }
+
     fn finite(&self, path: &FieldPath, v: f64) -> Result<f64, SceneError> {
         if v.is_finite() { Ok(v) } else { Err(self.err(path, format!("expected a finite number, got {v}"))) }
     }
@@ -137,13 +151,15 @@ fn build(ctx: &Ctx, raw: SceneFile, source: &Source) -> Result<Scene, SceneError
     if raw.name.trim().is_empty() {
         return Err(ctx.err(&root.key("name"), "expected a non-empty scene name"));
     }
-    // Names: non-empty and unique.
+    ctx.printable(&root.key("name"), &raw.name)?;
+    // Names: non-empty, printable and unique.
     let mut ids: HashMap<&str, usize> = HashMap::new();
     for (i, o) in raw.objects.iter().enumerate() {
         let p = root.key("object").index(i).key("name");
         if o.name.trim().is_empty() || o.name.trim() != o.name {
             return Err(ctx.err(&p, "expected a non-empty name without leading or trailing spaces"));
         }
+        ctx.printable(&p, &o.name)?;
         if let Some(first) = ids.insert(o.name.as_str(), i) {
             return Err(ctx.err(&p, format!("duplicate object name `{}` (first used by object[{first}])", o.name)));
         }
