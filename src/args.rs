@@ -243,7 +243,9 @@ pub fn load_recording(file: &Path) -> anyhow::Result<(Recording, Option<String>)
         Ok(r) => Ok((r, None)),
         Err(first) => {
             let rec = recover_file(file).map_err(|e| anyhow::anyhow!("{first}; recovery also failed: {e}"))?;
-            let r = rec.to_recording().map_err(|e| anyhow::anyhow!("{first}; recovered chunks are not a recording: {e}"))?;
+            let r = rec
+                .to_recording()
+                .map_err(|e| anyhow::anyhow!("{first}; recovery: {}; what it read is not a recording: {e}", rec.report.loss()))?;
             let rep = &rec.report;
             Ok((
                 r,

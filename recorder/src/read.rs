@@ -32,9 +32,7 @@ pub enum ReadErrorKind {
     #[error("MCAP error: {0}")]
     Mcap(#[from] mcap::McapError),
     /// No summary section.
-    #[error(
-        "no summary section: the file is truncated or was never finished ; its complete chunks can still be recovered (`slhap inspect` does it)"
-    )]
+    #[error("no summary section: the file is truncated or was never finished; recovery can still read its complete chunks")]
     NoSummary,
     /// The metadata record that makes a file a slhap recording is absent.
     #[error("no {METADATA_DEMONSTRATION} metadata: not a slhap recording")]

@@ -21,11 +21,11 @@ pub struct RenderArgs {
     /// from the front left).
     #[arg(long)]
     camera: Option<String>,
-    /// Image width in pixels.
-    #[arg(long, default_value_t = 960)]
+    /// Image width in pixels (1 to 8192).
+    #[arg(long, default_value_t = 960, value_parser = clap::value_parser!(u32).range(1..=8192))]
     width: u32,
-    /// Image height in pixels.
-    #[arg(long, default_value_t = 720)]
+    /// Image height in pixels (1 to 8192).
+    #[arg(long, default_value_t = 720, value_parser = clap::value_parser!(u32).range(1..=8192))]
     height: u32,
     /// Seconds of physics to run before rendering (let things settle).
     #[arg(long, default_value_t = 0.0)]

@@ -1,0 +1,184 @@
+//! Issue 16, acceptance 3: the kinds of bad input of the hardening issue, rerun over the
+//! command line: broken scenes and URDFs, MCAP files cut, byte-flipped and zeroed, broken
+//! snapshot files and bad arguments. None may panic or die of a signal; every refusal names
+//! the file or argument and what was expected.
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn slhap(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_slhap")).args(args).output().expect("run slhap")
+}
+
+/// The run ended by itself (no panic, no signal); returns its exit code and stderr.
+fn no_panic(what: &str, out: &Output) -> (i32, String) {
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert!(!err.contains("panicked"), "{what}: panicked: {err}");
+    let code = out.status.code().unwrap_or_else(|| panic!("{what}: killed by a signal: {err}"));
+    assert_ne!(code, 101, "{what}: exit 101 (a panic): {err}");
+    (code, err)
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("slhap-bad-input-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn broken_scenes_and_urdfs_are_refused_by_check_and_sim() {
+    let broken = root().join("sim/tests/broken");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&broken).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let file = path.to_str().unwrap();
+        for args in [vec!["scene", "check", file], vec!["sim", "--seconds", "0.01", "--scene", file]] {
+            let (code, err) = no_panic(file, &slhap(&args));
+            assert_eq!(code, 2, "{args:?}: {err}");
+            assert!(err.contains(path.file_name().unwrap().to_str().unwrap()) || err.contains(".urdf"), "{args:?}: {err}");
+        }
+        n += 1;
+    }
+    assert!(n >= 25, "{n} broken scenes");
+    // The youBot's URDF cut at seeded points, with a byte flipped, nested deep: beside the
+    // default scene, each is refused naming the URDF.
+    let dir = scratch("urdf");
+    let scene = std::fs::read_to_string(root().join("scenes/tire_mockup.toml")).unwrap();
+    std::fs::write(dir.join("tire_mockup.toml"), &scene).unwrap();
+    let urdf = std::fs::read(root().join("scenes/youbot.urdf")).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(16);
+    let mut variants: Vec<Vec<u8>> = (0..12).map(|_| urdf[..rng.random_range(0..urdf.len())].to_vec()).collect();
+    for _ in 0..12 {
+        let mut v = urdf.clone();
+        let at = rng.random_range(0..v.len());
+        v[at] = [b'<', b'>', b'"', 0, 0xff][rng.random_range(0..5)];
+        variants.push(v);
+    }
+    variants.push(format!("<robot name=\"deep\">{}{}</robot>", "<link name=\"a\">".repeat(50_000), "</link>".repeat(50_000)).into_bytes());
+    let path = dir.join("tire_mockup.toml");
+    let mut refused = 0;
+    for (i, v) in variants.iter().enumerate() {
+        std::fs::write(dir.join("youbot.urdf"), v).unwrap();
+        let (code, err) = no_panic(&format!("URDF variant {i}"), &slhap(&["scene", "check", path.to_str().unwrap()]));
+        if code != 0 {
+            assert_eq!(code, 2, "variant {i}: {err}");
+            assert!(err.contains("youbot.urdf"), "variant {i}: {err}");
+            refused += 1;
+            continue;
+        }
+        // Accepted (a flip inside a comment or a number): it must also step.
+        let (code, err) = no_panic(&format!("URDF variant {i}"), &slhap(&["sim", "--seconds", "0.01", "--scene", path.to_str().unwrap()]));
+        assert_eq!(code, 0, "variant {i} passed check but sim failed: {err}");
+    }
+    assert!(refused >= 12, "{refused} of {} refused", variants.len());
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn damaged_recordings_are_read_or_refused_naming_the_file() {
+    let dir = scratch("mcap");
+    let good = dir.join("moves.mcap");
+    let (code, err) = no_panic(
+        "generate-moves",
+        &slhap(&["generate-moves", "--experiment", "base-relative", "--demos", "3", "--seed", "4", "--out", good.to_str().unwrap()]),
+    );
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&good).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(1616);
+    let mut read = 0;
+    for i in 0..45 {
+        let mut v = bytes.clone();
+        match i % 3 {
+            0 => v.truncate(rng.random_range(0..bytes.len())),
+            1 => {
+                for _ in 0..rng.random_range(1..4) {
+                    let at = rng.random_range(0..v.len());
+                    v[at] ^= 1 << rng.random_range(0..8);
+                }
+            }
+            _ => {
+                let at = rng.random_range(0..v.len());
+                let end = (at + 4096).min(v.len());
+                v[at..end].fill(0);
+            }
+        }
+        let path = dir.join(format!("damaged_{i}.mcap"));
+        std::fs::write(&path, &v).unwrap();
+        let file = path.to_str().unwrap();
+        for args in [vec!["inspect", file], vec!["recommend", file]] {
+            let (code, err) = no_panic(&format!("{args:?}"), &slhap(&args));
+            if code == 0 {
+                read += 1;
+            } else {
+                assert!(err.contains(&format!("damaged_{i}.mcap")), "{args:?}: {err}");
+            }
+        }
+    }
+    // A flip in an unused byte is read (recovered with a warning); most are refused.
+    println!("{read} of 90 runs read a damaged file");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn broken_snapshot_files_are_refused_naming_the_file() {
+    let dir = scratch("snapshots");
+    let initial = std::fs::read_to_string(root().join("tests/data/snapshots_initial.json")).unwrap();
+    let final_states = std::fs::read_to_string(root().join("tests/data/snapshots_final.json")).unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("not_json", "{not json".into(), "not valid JSON"),
+        ("not_a_list", "{\"a\": 1}".into(), "expected a JSON list"),
+        ("string_value", "[{\"cube_x\": \"one\"}]".into(), "expected a number or null"),
+        ("cut", initial[..initial.len() / 2].to_string(), "not valid JSON"),
+        ("zero_quaternion", final_states.replacen("\"cube_ow\": 1", "\"cube_ow\": 0", 1), "expected a unit quaternion"),
+        ("fewer", "[]".into(), "each demonstration needs an initial and a final state"),
+    ];
+    let init = dir.join("initial.json");
+    std::fs::write(&init, &initial).unwrap();
+    for (name, text, expected) in &cases {
+        let f = dir.join(format!("{name}.json"));
+        std::fs::write(&f, text).unwrap();
+        let out = dir.join("out.mcap");
+        let args = ["import-snapshots", init.to_str().unwrap(), f.to_str().unwrap(), "--out", out.to_str().unwrap()];
+        let (code, err) = no_panic(name, &slhap(&args));
+        assert_ne!(code, 0, "{name} was imported");
+        assert!(err.contains(&format!("{name}.json")) && err.contains(expected), "{name}: {err}");
+    }
+    // A byte-order mark is read.
+    let bom = dir.join("bom.json");
+    std::fs::write(&bom, format!("\u{feff}{final_states}")).unwrap();
+    let out = dir.join("bom.mcap");
+    let (code, err) =
+        no_panic("bom", &slhap(&["import-snapshots", init.to_str().unwrap(), bom.to_str().unwrap(), "--out", out.to_str().unwrap()]));
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_arguments_name_the_argument_and_what_was_expected() {
+    let cases: &[(&[&str], &str)] = &[
+        (&["generate", "--users", "-1"], "--users"),
+        (&["identify-seeds", "--seeds", "-3"], "--seeds"),
+        (&["render", "--out", "/tmp/x.png", "--camera", "1,2"], "--camera"),
+        (&["render", "--out", "/tmp/x.png", "--width", "0"], "--width"),
+        (&["learn-tsr", "--primitive", "Fly", "--out", "/tmp/x.json"], "Fly"),
+        (&["sim", "--seconds", "nan"], "--seconds"),
+        (&["sim", "--scene", "builtin:nowhere"], "nowhere"),
+        (&["inspect", "/nonexistent/file.mcap"], "/nonexistent/file.mcap"),
+        (&["validate", "--perturb", "-2"], "--perturb"),
+    ];
+    for (args, named) in cases {
+        let (code, err) = no_panic(&format!("{args:?}"), &slhap(args));
+        assert!(code == 1 || code == 2, "{args:?}: exit {code}: {err}");
+        assert!(err.contains(named), "{args:?}: the message does not name {named}: {err}");
+    }
+}
