@@ -1,11 +1,6 @@
-//! Fuzz targets of slhap's readers of outside input. Each target takes arbitrary bytes and
-//! must return without panicking, whatever the bytes; where a reader accepts its input,
-//! the target also uses the result the way the program does (a scene is built into a
-//! physics world and stepped, a recovered recording is read back).
-//!
-//! The same functions are driven two ways: by `tests/bounded.rs` under `cargo test` (the
-//! seed corpus in `fuzz/corpus/` plus seeded mutations of it, on stable Rust), and by
-//! libFuzzer through `cargo fuzz` in `fuzz/libfuzzer/` (coverage-guided, nightly Rust).
+//! slhap-fuzz: fuzz targets of slhap's readers of outside input (see the crate README).
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
 
 pub mod corpus;
 pub mod mcap;
