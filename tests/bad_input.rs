@@ -28,6 +28,12 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// How many times the seeded cases are multiplied (`SLHAP_BAD_INPUT_SCALE`, 1 by default):
+/// 10 makes the rerun of about 1,000 inputs reported in issue 16's note.
+fn scale() -> usize {
+    std::env::var("SLHAP_BAD_INPUT_SCALE").ok().and_then(|v| v.parse().ok()).unwrap_or(1).max(1)
+}
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
@@ -57,8 +63,8 @@ fn broken_scenes_and_urdfs_are_refused_by_check_and_sim() {
     std::fs::write(dir.join("tire_mockup.toml"), &scene).unwrap();
     let urdf = std::fs::read(root().join("scenes/youbot.urdf")).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(16);
-    let mut variants: Vec<Vec<u8>> = (0..12).map(|_| urdf[..rng.random_range(0..urdf.len())].to_vec()).collect();
-    for _ in 0..12 {
+    let mut variants: Vec<Vec<u8>> = (0..12 * scale()).map(|_| urdf[..rng.random_range(0..urdf.len())].to_vec()).collect();
+    for _ in 0..12 * scale() {
         let mut v = urdf.clone();
         let at = rng.random_range(0..v.len());
         v[at] = [b'<', b'>', b'"', 0, 0xff][rng.random_range(0..5)];
@@ -80,7 +86,8 @@ fn broken_scenes_and_urdfs_are_refused_by_check_and_sim() {
         let (code, err) = no_panic(&format!("URDF variant {i}"), &slhap(&["sim", "--seconds", "0.01", "--scene", path.to_str().unwrap()]));
         assert_eq!(code, 0, "variant {i} passed check but sim failed: {err}");
     }
-    assert!(refused >= 12, "{refused} of {} refused", variants.len());
+    println!("{refused} of {} URDF variants refused, the others stepped", variants.len());
+    assert!(refused >= 12 * scale(), "{refused} of {} refused", variants.len());
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -96,7 +103,8 @@ fn damaged_recordings_are_read_or_refused_naming_the_file() {
     let bytes = std::fs::read(&good).unwrap();
     let mut rng = ChaCha8Rng::seed_from_u64(1616);
     let mut read = 0;
-    for i in 0..45 {
+    let cases = 45 * scale();
+    for i in 0..cases {
         let mut v = bytes.clone();
         match i % 3 {
             0 => v.truncate(rng.random_range(0..bytes.len())),
@@ -125,7 +133,7 @@ fn damaged_recordings_are_read_or_refused_naming_the_file() {
         }
     }
     // A flip in an unused byte is read (recovered with a warning); most are refused.
-    println!("{read} of 90 runs read a damaged file");
+    println!("{read} of {} runs read a damaged file", 2 * cases);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
