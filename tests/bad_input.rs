@@ -190,3 +190,49 @@ fn bad_arguments_name_the_argument_and_what_was_expected() {
         assert!(err.contains(named), "{args:?}: the message does not name {named}: {err}");
     }
 }
+
+/// Issue 16, acceptance 1: a URDF that is a symbolic link out of the scene's folder is
+/// refused unread by the commands that would copy it into a recording: no byte of the
+/// outside file reaches standard output, standard error or any file written.
+#[cfg(unix)]
+#[test]
+fn no_byte_of_a_linked_outside_file_reaches_any_output() {
+    let dir = scratch("linked");
+    let outside = scratch("outside").join("youbot.urdf");
+    let marker = "OUTSIDE-MARKER-5c1e";
+    let urdf = std::fs::read_to_string(root().join("scenes/youbot.urdf")).unwrap().replace("<robot", &format!("<!-- {marker} --><robot"));
+    std::fs::write(&outside, urdf).unwrap();
+    std::fs::copy(root().join("scenes/tire_mockup.toml"), dir.join("scene.toml")).unwrap();
+    std::os::unix::fs::symlink(&outside, dir.join("youbot.urdf")).unwrap();
+    let scene = dir.join("scene.toml");
+    let out = dir.join("out");
+    for args in [
+        vec!["generate", "--plan", "nut", "--users", "1", "--scene", scene.to_str().unwrap(), "--out", out.to_str().unwrap()],
+        vec!["scene", "check", scene.to_str().unwrap()],
+        vec!["render", "--scene", scene.to_str().unwrap(), "--width", "8", "--height", "8", "--out", dir.join("r.png").to_str().unwrap()],
+    ] {
+        let run = slhap(&args);
+        let (code, err) = no_panic(&format!("{args:?}"), &run);
+        assert_eq!(code, 2, "{args:?}: {err}");
+        assert!(err.contains("outside the scene's folder"), "{args:?}: {err}");
+        assert!(!err.contains(marker) && !String::from_utf8_lossy(&run.stdout).contains(marker), "{args:?}");
+    }
+    // Every file under the folder, but the link itself, is free of the marker.
+    let mut stack = vec![dir.clone()];
+    while let Some(d) = stack.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_symlink() {
+                continue;
+            }
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                let bytes = std::fs::read(&p).unwrap();
+                assert!(!String::from_utf8_lossy(&bytes).contains(marker), "{} holds bytes of the outside file", p.display());
+            }
+        }
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(outside.parent().unwrap()).unwrap();
+}
