@@ -69,14 +69,21 @@ pub struct RecommendArgs {
     json: bool,
 }
 
-/// Frame roles of a recording: its metadata's `object_1`/`object_2`, then `--role ROLE=FRAME` overrides.
-pub fn roles_of(rec: &sim_demo::Demonstration, overrides: &[String]) -> Result<FrameRoles, UsageError> {
+/// The frames a recording's snapshots hold (`<frame>_x` .. `<frame>_ow`).
+fn recorded_frames(rec: &sim_demo::Demonstration) -> std::collections::BTreeSet<&str> {
+    rec.snapshots.iter().flat_map(|s| s.features.keys()).filter_map(|f| slhap_recorder::snapshot_import::pose_frame(f)).collect()
+}
+
+/// Frame roles of a recording: its metadata's `object_1`/`object_2`, then frames named like
+/// the knowledge base's roles, then `--role ROLE=FRAME` overrides.
+pub fn roles_of(kb: &KnowledgeBase, rec: &sim_demo::Demonstration, overrides: &[String]) -> Result<FrameRoles, UsageError> {
     let mut roles = FrameRoles::new();
     for key in ["object_1", "object_2"] {
         if let Some(frame) = rec.meta.extra.get(key) {
             roles = roles.with(key, frame.replace(' ', "_"));
         }
     }
+    roles = kb.roles_named_like_frames(&roles, recorded_frames(rec));
     for o in overrides {
         let Some((role, frame)) = o.split_once('=').filter(|(r, f)| !r.is_empty() && !f.is_empty()) else {
             return Err(UsageError(format!("--role `{o}`: expected ROLE=FRAME, e.g. object_1=cube")));
@@ -136,17 +143,11 @@ pub fn run(a: RecommendArgs) -> anyhow::Result<()> {
         }
         demos.truncate(n);
     }
-    let roles = roles_of(demo, &a.roles)?;
+    let roles = roles_of(&kb, demo, &a.roles)?;
     let ranking = recommend(&kb, &roles, &demos, &config, measure).map_err(|e| match &e {
         // The usual case of an imported file, whose metadata names no roles: say how to name them.
         RelevanceError::UnmappedRole { role, .. } => {
-            let frames: std::collections::BTreeSet<&str> = demo
-                .snapshots
-                .iter()
-                .flat_map(|s| s.features.keys())
-                .filter_map(|f| slhap_recorder::snapshot_import::pose_frame(f))
-                .collect();
-            let frames: Vec<&str> = frames.into_iter().collect();
+            let frames: Vec<&str> = recorded_frames(demo).into_iter().collect();
             UsageError(format!("{source}: {e}; name it with --role {role}=FRAME (the file's frames: {})", frames.join(", ")))
         }
         _ => UsageError(format!("{source}: {e}")),

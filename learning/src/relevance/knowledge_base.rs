@@ -582,6 +582,18 @@ impl KnowledgeBase {
         self.parts.iter().find(|p| p.name == name)
     }
 
+    /// `roles` plus, for every role it leaves unmapped, the recorded frame named exactly like
+    /// the role (`object_1` recorded as `object_1_x` ..), ahead of the role's default: a file
+    /// whose frames are named like the roles needs no mapping. `frames` are the frames the
+    /// demonstrations record.
+    pub fn roles_named_like_frames<'a>(&self, roles: &FrameRoles, frames: impl IntoIterator<Item = &'a str>) -> FrameRoles {
+        let frames: BTreeSet<&str> = frames.into_iter().collect();
+        self.roles
+            .iter()
+            .filter(|r| roles.get(&r.name).is_none() && frames.contains(r.name.as_str()))
+            .fold(roles.clone(), |acc, r| acc.with(r.name.clone(), r.name.clone()))
+    }
+
     /// The frame for `role`: the experiment's mapping, else the role's default, else an error naming `feature`.
     pub fn resolve_role(&self, role: &str, roles: &FrameRoles, feature: &str) -> Result<String> {
         if let Some(frame) = roles.get(role) {
@@ -610,6 +622,16 @@ impl KnowledgeBase {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Issue 17, item 3: frames named like the roles map without `--role`; a mapping wins.
+    #[test]
+    fn frames_named_like_roles_map_by_default() {
+        let kb = KnowledgeBase::move_default().unwrap();
+        let roles = kb.roles_named_like_frames(&FrameRoles::new().with("object_2", "table_3"), ["object_1", "object_2", "base_link"]);
+        assert_eq!(roles.get("object_1"), Some("object_1"));
+        assert_eq!(roles.get("object_2"), Some("table_3"));
+        assert_eq!(roles.get("tool_tip"), None, "no frame named tool_tip: the default stays");
+    }
 
     const SMALL: &str = r#"
 [[role]]
