@@ -112,6 +112,7 @@ struct SnapshotOut<'a> {
     demo: usize,
     phase: SnapshotPhase,
     features: &'a BTreeMap<String, Option<f64>>,
+    labels: &'a BTreeMap<String, String>,
 }
 
 #[derive(Deserialize)]
@@ -121,6 +122,9 @@ struct SnapshotIn {
     demo: usize,
     phase: SnapshotPhase,
     features: BTreeMap<String, Option<f64>>,
+    /// Absent in files written before labels existed.
+    #[serde(default)]
+    labels: BTreeMap<String, String>,
 }
 
 /// Fails with a message naming `field` unless `v` is finite (JSON has no NaN or infinity:
@@ -280,7 +284,8 @@ pub(crate) fn encode_snapshot(buf: &mut Vec<u8>, s: &FeatureSnapshot, log_time: 
             finite(&format!("feature {name}"), *v)?;
         }
     }
-    let msg = SnapshotOut { timestamp: Stamp::from_nanos(log_time), demo: s.demo, phase: s.phase, features: &s.features };
+    let msg =
+        SnapshotOut { timestamp: Stamp::from_nanos(log_time), demo: s.demo, phase: s.phase, features: &s.features, labels: &s.labels };
     to_buf(buf, &msg)
 }
 
@@ -288,7 +293,13 @@ pub(crate) fn encode_snapshot(buf: &mut Vec<u8>, s: &FeatureSnapshot, log_time: 
 pub(crate) fn decode_snapshot(data: &[u8], log_time: u64) -> Result<FeatureSnapshot, String> {
     let m: SnapshotIn = parse(data)?;
     check_stamp(m.timestamp, log_time)?;
-    Ok(FeatureSnapshot { demo: m.demo, phase: m.phase, time: crate::time::nanos_to_seconds(log_time), features: m.features })
+    Ok(FeatureSnapshot {
+        demo: m.demo,
+        phase: m.phase,
+        time: crate::time::nanos_to_seconds(log_time),
+        features: m.features,
+        labels: m.labels,
+    })
 }
 
 #[cfg(test)]
@@ -343,7 +354,8 @@ mod tests {
         assert_eq!(decode_span(&buf, 1_250_000_000).unwrap(), s);
 
         let features = BTreeMap::from([("arm_joint_1".to_string(), Some(0.5)), ("nut_1_x".to_string(), None)]);
-        let snap = FeatureSnapshot { demo: 4, phase: SnapshotPhase::End, time: 2.5, features };
+        let labels = BTreeMap::from([("state".to_string(), "final".to_string())]);
+        let snap = FeatureSnapshot { demo: 4, phase: SnapshotPhase::End, time: 2.5, features, labels };
         encode_snapshot(&mut buf, &snap, 2_500_000_000).unwrap();
         assert!(std::str::from_utf8(&buf).unwrap().contains("\"nut_1_x\":null"));
         assert_eq!(decode_snapshot(&buf, 2_500_000_000).unwrap(), snap);

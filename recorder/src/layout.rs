@@ -268,9 +268,10 @@ pub const JSON_SCHEMA_FEATURE_SNAPSHOT: &str = r##"{
     "timestamp": {"$ref": "#/$defs/time"},
     "demo": {"type": "integer", "minimum": 0, "description": "Which demonstration of the file"},
     "phase": {"enum": ["start", "end"]},
-    "features": {"type": "object", "additionalProperties": {"type": ["number", "null"]}, "description": "<frame>_x/_y/_z/_ox/_oy/_oz/_ow and arm_joint_1..5"}
+    "features": {"type": "object", "additionalProperties": {"type": ["number", "null"]}, "description": "<frame>_x/_y/_z/_ox/_oy/_oz/_ow and arm_joint_1..5"},
+    "labels": {"type": "object", "additionalProperties": {"type": "string"}, "description": "Non-numeric fields of an imported snapshot, as text (e.g. state = initial); empty for generated snapshots"}
   },
-  "required": ["timestamp", "demo", "phase", "features"],
+  "required": ["timestamp", "demo", "phase", "features", "labels"],
   "additionalProperties": false,
   "$defs": {
     "time": {"type": "object", "properties": {"sec": {"type": "integer", "minimum": 0, "maximum": 4294967295}, "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999}}, "required": ["sec", "nsec"], "additionalProperties": false}

@@ -150,7 +150,7 @@ pub fn sample_demonstration(seed: u64, frames: usize) -> Demonstration {
         if phase == SnapshotPhase::End {
             features.insert("nut_1_x".into(), None); // a lost marker
         }
-        FeatureSnapshot { demo, phase, time, features }
+        FeatureSnapshot { demo, phase, time, features, labels: BTreeMap::new() }
     };
     let snapshots = vec![snapshot(0, SnapshotPhase::Start, 0.0), snapshot(0, SnapshotPhase::End, duration.max(0.01) - 0.01)];
     let visuals = frame_names

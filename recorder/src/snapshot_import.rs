@@ -75,6 +75,8 @@ pub struct ImportReport {
     pub frames: Vec<String>,
     /// Feature names that are neither pose features nor arm joints (kept as they are).
     pub unrecognised: Vec<String>,
+    /// Non-numeric fields seen (kept as each snapshot's labels), sorted.
+    pub labels: Vec<String>,
     /// Every value that was null or absent, by demonstration, phase and feature.
     pub missing: Vec<MissingValue>,
 }
@@ -143,6 +145,18 @@ pub enum ImportError {
         /// The norm found.
         norm: f64,
     },
+    /// A snapshot's `state` label contradicts its file.
+    #[error("{file}: demonstration {demo}, field `state` is \"{found}\", expected {expected} in this file")]
+    WrongState {
+        /// The file.
+        file: String,
+        /// Position in the list.
+        demo: usize,
+        /// The label found.
+        found: String,
+        /// The labels this file's snapshots may carry.
+        expected: String,
+    },
     /// The lists have different lengths.
     #[error(
         "{initial} has {initial_len} demonstrations but {final_file} has {final_len}; each demonstration needs an initial and a final state"
@@ -180,8 +194,22 @@ pub fn is_arm_joint(feature: &str) -> bool {
     feature.strip_prefix(ARM_JOINT_PREFIX).is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
 }
 
-/// One file's demonstrations: feature name -> number, or None for null.
-fn parse_file(file: &SnapshotJson<'_>) -> Result<Vec<BTreeMap<String, Option<f64>>>, ImportError> {
+/// One demonstration of a file: its numeric features (None for null) and its other fields.
+#[derive(Default)]
+struct Parsed {
+    features: BTreeMap<String, Option<f64>>,
+    labels: BTreeMap<String, String>,
+}
+
+/// Whether `feature` belongs to a numeric family: a pose value or an arm joint.
+fn is_numeric_family(feature: &str) -> bool {
+    pose_frame(feature).is_some() || is_arm_joint(feature)
+}
+
+/// One file's demonstrations. A non-numeric value is kept as a label (a string as it is,
+/// a boolean, list or object as its JSON text) unless its field is a pose value or an arm
+/// joint, which must be a number or null.
+fn parse_file(file: &SnapshotJson<'_>) -> Result<Vec<Parsed>, ImportError> {
     // A byte-order mark (files saved by some Windows editors) is not part of the JSON.
     let text = file.text.strip_prefix('\u{feff}').unwrap_or(file.text);
     let v: Value = serde_json::from_str(text).map_err(|e| ImportError::InvalidJson { file: file.name.into(), problem: e.to_string() })?;
@@ -193,28 +221,58 @@ fn parse_file(file: &SnapshotJson<'_>) -> Result<Vec<BTreeMap<String, Option<f64
         let Value::Object(map) = item else {
             return Err(ImportError::NotAnObject { file: file.name.into(), demo, found: kind_of(&item) });
         };
-        let mut features = BTreeMap::new();
+        let mut parsed = Parsed::default();
         for (feature, value) in map {
-            let value = match &value {
-                Value::Null => None,
+            match value {
+                Value::Null => {
+                    parsed.features.insert(feature, None);
+                }
                 // True invariant: without serde_json's arbitrary_precision every JSON number
                 // is representable as an f64.
-                Value::Number(n) => Some(n.as_f64().expect("a JSON number is an f64")),
-                other => {
-                    return Err(ImportError::NotANumber { file: file.name.into(), demo, feature, found: kind_of(other) });
+                Value::Number(n) => {
+                    parsed.features.insert(feature, Some(n.as_f64().expect("a JSON number is an f64")));
                 }
-            };
-            features.insert(feature, value);
+                other if is_numeric_family(&feature) => {
+                    return Err(ImportError::NotANumber { file: file.name.into(), demo, feature, found: kind_of(&other) });
+                }
+                Value::String(text) => {
+                    parsed.labels.insert(feature, text);
+                }
+                other => {
+                    parsed.labels.insert(feature, other.to_string());
+                }
+            }
         }
-        demos.push(features);
+        demos.push(parsed);
     }
     Ok(demos)
 }
 
+/// The label a snapshot's `state` field may carry in each file.
+const STATE_LABELS: [(SnapshotPhase, &[&str]); 2] =
+    [(SnapshotPhase::Start, &["initial", "start"]), (SnapshotPhase::End, &["final", "end"])];
+
+/// Refuses a `state` label that contradicts its file (a final state in the initial file),
+/// and a field that is a number in some snapshot and text in another.
+fn check_labels(file: &str, phase: SnapshotPhase, demos: &[Parsed], numeric: &BTreeSet<&str>) -> Result<(), ImportError> {
+    let expected = STATE_LABELS.iter().find(|(p, _)| *p == phase).map_or(&[][..], |(_, l)| *l);
+    for (demo, d) in demos.iter().enumerate() {
+        if let Some(found) = d.labels.get("state")
+            && !expected.iter().any(|e| e.eq_ignore_ascii_case(found.trim()))
+        {
+            return Err(ImportError::WrongState { file: file.into(), demo, found: found.clone(), expected: expected.join(" or ") });
+        }
+        if let Some(feature) = d.labels.keys().find(|k| numeric.contains(k.as_str())) {
+            return Err(ImportError::NotANumber { file: file.into(), demo, feature: feature.clone(), found: "text" });
+        }
+    }
+    Ok(())
+}
+
 /// Refuses a frame whose four quaternion values are all present and do not make a unit
 /// quaternion (a lost value is reported as missing, not checked).
-fn check_quaternions(file: &str, demos: &[BTreeMap<String, Option<f64>>]) -> Result<(), ImportError> {
-    for (demo, features) in demos.iter().enumerate() {
+fn check_quaternions(file: &str, demos: &[Parsed]) -> Result<(), ImportError> {
+    for (demo, features) in demos.iter().map(|d| &d.features).enumerate() {
         for frame in features.keys().filter_map(|f| f.strip_suffix("_ow")).filter(|f| !f.is_empty()) {
             let q: Option<Vec<f64>> =
                 ["_ox", "_oy", "_oz", "_ow"].iter().map(|s| features.get(&format!("{frame}{s}")).copied().flatten()).collect();
@@ -235,6 +293,9 @@ pub fn import_snapshots(initial: &SnapshotJson<'_>, final_states: &SnapshotJson<
     let ends = parse_file(final_states)?;
     check_quaternions(initial.name, &starts)?;
     check_quaternions(final_states.name, &ends)?;
+    let numeric: BTreeSet<&str> = starts.iter().chain(&ends).flat_map(|d| d.features.keys()).map(String::as_str).collect();
+    check_labels(initial.name, SnapshotPhase::Start, &starts, &numeric)?;
+    check_labels(final_states.name, SnapshotPhase::End, &ends, &numeric)?;
     if starts.len() != ends.len() {
         return Err(ImportError::LengthMismatch {
             initial: initial.name.into(),
@@ -243,14 +304,15 @@ pub fn import_snapshots(initial: &SnapshotJson<'_>, final_states: &SnapshotJson<
             final_len: ends.len(),
         });
     }
-    let features: BTreeSet<&String> = starts.iter().chain(&ends).flat_map(|d| d.keys()).collect();
+    let features: BTreeSet<&String> = starts.iter().chain(&ends).flat_map(|d| d.features.keys()).collect();
+    let labels: BTreeSet<&String> = starts.iter().chain(&ends).flat_map(|d| d.labels.keys()).collect();
     let mut missing = Vec::new();
     let mut snapshots = Vec::with_capacity(2 * starts.len());
     for (demo, (start, end)) in starts.iter().zip(&ends).enumerate() {
         for (phase, values, offset) in [(SnapshotPhase::Start, start, 0.0), (SnapshotPhase::End, end, 0.5)] {
             let mut snapshot = BTreeMap::new();
             for &feature in &features {
-                let value = match values.get(feature) {
+                let value = match values.features.get(feature) {
                     Some(Some(v)) => Some(*v),
                     Some(None) => {
                         missing.push(MissingValue { demo, phase, feature: feature.clone(), lost: Lost::Null });
@@ -263,7 +325,13 @@ pub fn import_snapshots(initial: &SnapshotJson<'_>, final_states: &SnapshotJson<
                 };
                 snapshot.insert(feature.clone(), value);
             }
-            snapshots.push(FeatureSnapshot { demo, phase, time: (demo as f64 + offset) * SNAPSHOT_SPACING, features: snapshot });
+            snapshots.push(FeatureSnapshot {
+                demo,
+                phase,
+                time: (demo as f64 + offset) * SNAPSHOT_SPACING,
+                features: snapshot,
+                labels: values.labels.clone(),
+            });
         }
     }
     let frames: BTreeSet<&str> = features.iter().filter_map(|f| pose_frame(f)).collect();
@@ -274,6 +342,7 @@ pub fn import_snapshots(initial: &SnapshotJson<'_>, final_states: &SnapshotJson<
         features: features.iter().map(|f| f.to_string()).collect(),
         frames: frames.iter().map(|f| f.to_string()).collect(),
         unrecognised,
+        labels: labels.iter().map(|f| f.to_string()).collect(),
         missing,
     };
     let extra = BTreeMap::from([

@@ -102,3 +102,39 @@ fn a_byte_order_mark_is_read_and_a_non_unit_quaternion_refused_on_import() {
         assert!(e.contains("final.json: demonstration 0, frame `base_link`") && e.contains(&format!("norm {norm}")), "{e}");
     }
 }
+
+/// Issue 17, item 1: the original recorder's files carry `"state": "initial"` / `"final"`
+/// beside the numbers. Non-numeric fields are kept as labels and round-trip through MCAP; a
+/// `state` that contradicts its file, and text in a pose or joint field, are refused.
+#[test]
+fn state_fields_are_kept_as_labels_and_checked_against_their_file() {
+    let label = |text: &str, state: &str| text.replace("{\"base_link_x\"", &format!("{{\"state\": \"{state}\", \"base_link_x\""));
+    let (initial, final_states) = (label(INITIAL, "initial"), label(FINAL, "final"));
+    let (demo, report) =
+        import_snapshots(&SnapshotJson { name: "initial.json", text: &initial }, &SnapshotJson { name: "final.json", text: &final_states })
+            .unwrap();
+    assert_eq!(report.labels, ["state"]);
+    assert!(!report.features.contains(&"state".to_string()));
+    assert_eq!(demo.snapshots[0].labels.get("state").map(String::as_str), Some("initial"));
+    assert_eq!(demo.snapshots[1].labels.get("state").map(String::as_str), Some("final"));
+    let dir = common::scratch_dir("labels");
+    let path = dir.join("labels.mcap");
+    write_demonstration(&path, &demo).unwrap();
+    assert_eq!(read_recording(&path).unwrap().demonstration.snapshots, demo.snapshots);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // A final state in the initial file.
+    let swapped = label(INITIAL, "final");
+    let e =
+        import_snapshots(&SnapshotJson { name: "initial.json", text: &swapped }, &SnapshotJson { name: "final.json", text: &final_states })
+            .err()
+            .map(|e| e.to_string())
+            .unwrap_or_default();
+    assert!(e.contains("initial.json: demonstration 0, field `state` is \"final\", expected initial or start"), "{e}");
+    // Text in a pose field is still an error naming file, demonstration and field.
+    let bad = FINAL.replacen("\"box_z\": 0.1", "\"box_z\": \"0.1\"", 1);
+    let e = import_snapshots(&SnapshotJson { name: "initial.json", text: INITIAL }, &SnapshotJson { name: "final.json", text: &bad })
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default();
+    assert!(e.contains("final.json: demonstration 0, feature `box_z` is a string, expected a number or null"), "{e}");
+}

@@ -35,13 +35,39 @@ pub fn run(a: ImportArgs) -> anyhow::Result<()> {
     let stats = slhap_recorder::write::write_demonstration(&a.out, &demo)?;
     let n = demo.snapshots.len() / 2;
     println!("wrote {}: {n} demonstrations, {} snapshots, {} bytes", a.out.display(), demo.snapshots.len(), stats.bytes);
+    println!("frames: {}", if report.frames.is_empty() { "none".to_string() } else { report.frames.join(", ") });
+    if !report.labels.is_empty() {
+        println!("kept as labels (not numbers): {}", report.labels.join(", "));
+    }
+    if !report.unrecognised.is_empty() {
+        println!("other numeric features (kept as they are): {}", report.unrecognised.join(", "));
+    }
     if report.missing.is_empty() {
         println!("no missing values");
     } else {
-        println!("{} missing values (kept as missing in the snapshots):", report.missing.len());
+        // Per feature: how many snapshots lack it, and where.
+        let mut by_feature: std::collections::BTreeMap<&str, Vec<String>> = std::collections::BTreeMap::new();
         for m in &report.missing {
-            println!("  {m}");
+            by_feature.entry(m.feature.as_str()).or_default().push(format!("{} {:?}", m.demo + 1, m.phase).to_lowercase());
         }
+        println!("{} missing values in {} features (kept as missing in the snapshots):", report.missing.len(), by_feature.len());
+        for (feature, at) in &by_feature {
+            let shown: Vec<&str> = at.iter().take(6).map(String::as_str).collect();
+            let more = if at.len() > 6 { format!(", and {} more", at.len() - 6) } else { String::new() };
+            println!("  {feature}: {} of {} snapshots (demonstration {}{more})", at.len(), demo.snapshots.len(), shown.join(", "));
+        }
+    }
+    // What the move knowledge base can use: each role's frame, found or not.
+    let kb = slhap_learning::relevance::KnowledgeBase::move_default()?;
+    let roles = kb.roles_named_like_frames(&Default::default(), report.frames.iter().map(String::as_str));
+    for r in &kb.roles {
+        let frame = roles.get(&r.name).map(str::to_string).or_else(|| r.default.clone());
+        let line = match frame {
+            Some(f) if report.frames.contains(&f) => format!("recorded as `{f}`"),
+            Some(f) => format!("`{f}` is not recorded: give --role {}=FRAME to recommend", r.name),
+            None => format!("no frame named `{}`: give --role {}=FRAME to recommend", r.name, r.name),
+        };
+        println!("knowledge-base role {}: {line}", r.name);
     }
     Ok(())
 }

@@ -262,8 +262,14 @@ pub fn demonstrate_moves(
             continue;
         }
         let end = feature_snapshot(&world, noise, &mut noise_rng)?;
-        snapshots.push(FeatureSnapshot { demo, phase: SnapshotPhase::Start, time: t_start, features: start });
-        snapshots.push(FeatureSnapshot { demo, phase: SnapshotPhase::End, time: on_ns_grid(time + world.time()), features: end });
+        snapshots.push(FeatureSnapshot { demo, phase: SnapshotPhase::Start, time: t_start, features: start, labels: BTreeMap::new() });
+        snapshots.push(FeatureSnapshot {
+            demo,
+            phase: SnapshotPhase::End,
+            time: on_ns_grid(time + world.time()),
+            features: end,
+            labels: BTreeMap::new(),
+        });
         // One pose frame per demonstration end, so viewers can show it.
         let names: Vec<String> = world.youbot_link_poses()?.into_iter().map(|(n, _)| n).collect();
         let poses = world.youbot_link_poses()?.into_iter().map(|(_, p)| Some(p)).collect();

@@ -238,6 +238,9 @@ pub struct FeatureSnapshot {
     pub time: f64,
     /// Features by name (`base_link_x`, `arm_joint_3`, ...).
     pub features: BTreeMap<String, Option<f64>>,
+    /// Non-numeric fields by name, as text (an imported file's `state = "initial"`).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub labels: BTreeMap<String, String>,
 }
 
 /// The robot's joints at one instant.
