@@ -34,6 +34,9 @@ const CASES: &[(&str, Option<usize>, &[&str])] = &[
     ("arm_outside_limits.toml", Some(6), &["robot.arm[1]", "100 rad", "arm_joint_2", "youbot.urdf"]),
     // Item 12: the message said "(it has parent None)".
     ("part_without_parent.toml", Some(13), &["part `nut 1` must name `left hub` as its parent (it has no parent)"]),
+    // Found by fuzzing: a nut 6 m tall and 17 mm across degenerated every wedge, and parry
+    // panicked on the empty compound.
+    ("degenerate_nut.toml", Some(7), &["object[1]", "`nut 1`", "12 of the nut's 12 wedges degenerate"]),
     // Item 11: a NUL in a name was accepted.
     ("nul_in_name.toml", Some(8), &["object[1].name", "control character '\\0'"]),
     // Item 11: a URDF without a joint the youBot model needs passed `check`, then `sim` failed.

@@ -30,12 +30,45 @@ fn single(pose: Pose, shape: SharedShape, mass: Option<f64>) -> ColliderPart {
     ColliderPart { shape, pose, mass }
 }
 
-fn compound(pieces: Vec<(Pose, SharedShape)>, mass: Option<f64>) -> ColliderPart {
-    if pieces.len() == 1 {
-        let (pose, shape) = pieces.into_iter().next().expect("one piece");
-        return single(pose, shape, mass);
+/// The pieces as one collider: the piece itself if there is one, a compound of several, and
+/// none for no pieces (parry refuses an empty compound; [`shape_problem`] refuses such a
+/// shape when the scene is loaded).
+fn compound(pieces: Vec<(Pose, SharedShape)>, mass: Option<f64>) -> Option<ColliderPart> {
+    match pieces.len() {
+        0 => None,
+        1 => pieces.into_iter().next().map(|(pose, shape)| single(pose, shape, mass)),
+        _ => Some(ColliderPart { shape: SharedShape::compound(pieces), pose: Pose::IDENTITY, mass }),
     }
-    ColliderPart { shape: SharedShape::compound(pieces), pose: Pose::IDENTITY, mass }
+}
+
+/// Why the collision pieces of `spec` do not all build, if they do not: a nut or stud so
+/// thin for its height that a convex piece degenerates (found by fuzzing: a nut 6 m tall and
+/// 17 mm across panicked in parry). `None` for a shape that builds whole.
+pub fn shape_problem(spec: &ShapeSpec) -> Option<String> {
+    match spec {
+        ShapeSpec::Nut(n) => {
+            let built = nut::nut_parts(n).len();
+            (built < nut::WEDGES).then(|| {
+                format!(
+                    "{} of the nut's {} wedges degenerate (height {} m beside {} m across flats); expected the proportions of a nut",
+                    nut::WEDGES - built,
+                    nut::WEDGES,
+                    n.height,
+                    n.across_flats
+                )
+            })
+        }
+        ShapeSpec::Stud { diameter, length, chamfer } => {
+            let expected = if *chamfer > 0.0 { 2 } else { 1 };
+            (stud::stud_parts(*diameter, *length, *chamfer).len() < expected)
+                .then(|| format!("the stud's chamfer does not build ({chamfer} m on {diameter} m across, {length} m long)"))
+        }
+        ShapeSpec::Tire(t) => tire::tire_parts(t)
+            .iter()
+            .any(|(pieces, _)| pieces.is_empty())
+            .then(|| "a part of the tire (disc, ring or knob) has no volume".to_string()),
+        _ => None,
+    }
 }
 
 /// The colliders of an object of shape `spec`, in its frame.
@@ -66,10 +99,10 @@ pub fn collider_parts(spec: &ShapeSpec) -> Vec<ColliderPart> {
             v
         }
         ShapeSpec::Stud { diameter, length, chamfer } => {
-            vec![compound(stud::stud_parts(*diameter, *length, *chamfer), None)]
+            compound(stud::stud_parts(*diameter, *length, *chamfer), None).into_iter().collect()
         }
-        ShapeSpec::Nut(n) => vec![compound(nut::nut_parts(n), Some(n.mass))],
-        ShapeSpec::Tire(t) => tire::tire_parts(t).into_iter().map(|(pieces, mass)| compound(pieces, Some(mass))).collect(),
+        ShapeSpec::Nut(n) => compound(nut::nut_parts(n), Some(n.mass)).into_iter().collect(),
+        ShapeSpec::Tire(t) => tire::tire_parts(t).into_iter().filter_map(|(pieces, mass)| compound(pieces, Some(mass))).collect(),
         ShapeSpec::Frame => Vec::new(),
     }
 }

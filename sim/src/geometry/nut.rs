@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 
 /// Number of wedges (a multiple of 6 so each wedge spans at most one
 /// hexagon side).
-const WEDGES: usize = 12;
+pub(crate) const WEDGES: usize = 12;
 
 /// The wedges of a nut in its frame (origin at the bottom face centre, z up),
 /// in mm.

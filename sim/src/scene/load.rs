@@ -272,6 +272,11 @@ fn build(ctx: &Ctx, raw: SceneFile, source: &Source) -> Result<Scene, SceneError
         hand,
         objects,
     };
+    for (i, o) in scene.objects.iter().enumerate() {
+        if let Some(problem) = crate::geometry::shape_problem(&o.shape) {
+            return Err(ctx.err(&root.key("object").index(i), format!("`{}`: {problem}", o.name)));
+        }
+    }
     check_overlaps(ctx, &scene)?;
     Ok(scene)
 }
