@@ -95,3 +95,20 @@ fn a_cut_urdf_and_a_joint_cycle_say_where_and_what() {
     let e = slhap_sim::scene::validate_urdf(cycle, "cycle.urdf").err().map(|e| e.to_string()).unwrap_or_default();
     assert!(e.contains("joint cycle") && (e.contains("a -> b -> a") || e.contains("b -> a -> b")), "{e}");
 }
+
+/// Found by fuzzing: scenes that pass `scene check` whose physics blows up at the first
+/// step (an item placed inside the youBot, a URDF with 5 m wheels on 1 kg links); rapier
+/// panicked on the second step (`min > max, or either was NaN`). The world now stops
+/// stepping and `check_finite` says where it went.
+#[test]
+fn a_world_whose_physics_blows_up_stops_instead_of_panicking() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/diverging");
+    for file in ["item_inside_the_robot.toml", "huge_wheels.toml"] {
+        let scene = Scene::load(&dir.join(file)).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let mut world = slhap_sim::World::new(&scene).unwrap();
+        world.step_for(0.05);
+        assert_eq!(world.steps(), 24, "{file}: the clock goes on");
+        let e = world.check_finite().err().map(|e| e.to_string()).unwrap_or_default();
+        assert!(e.contains("blew up") && e.contains("base_link"), "{file}: {e}");
+    }
+}

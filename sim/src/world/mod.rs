@@ -126,9 +126,26 @@ impl World {
         self.steps
     }
 
+    /// Whether a body has left any plausible state (a coordinate or velocity not finite, or
+    /// beyond 10 km): rapier panics on the next step of such a world (`min > max, or either
+    /// was NaN`, found by fuzzing scenes that start with objects inside the robot).
+    fn blown_up(&self) -> bool {
+        const LIMIT_MM: f32 = 1e7;
+        self.physics.bodies.iter().any(|(_, b)| {
+            let (t, v) = (b.translation(), b.linvel());
+            !(t.is_finite() && v.is_finite()) || t.abs().max_element() > LIMIT_MM || v.abs().max_element() > LIMIT_MM
+        })
+    }
+
     /// Advances the world by one step: applies the hand's target pose and
-    /// the robot's controllers, then steps the physics.
+    /// the robot's controllers, then steps the physics. A world whose physics has blown up
+    /// is not stepped further (it would panic inside rapier): its clock goes on and its bodies
+    /// stay where they are; [`World::check_finite`] says where it went.
     pub fn step(&mut self) {
+        if self.blown_up() {
+            self.steps += 1;
+            return;
+        }
         if let Some(hand) = &mut self.hand {
             if let Some(t) = hand.target {
                 self.physics.bodies[hand.body].set_next_kinematic_position(pose_to_world(&t));
