@@ -79,7 +79,7 @@ pub(crate) struct Scan {
     pub channels: Vec<std::sync::Arc<mcap::Channel<'static>>>,
     /// Metadata records.
     pub metadata: Vec<mcap::records::Metadata>,
-    /// Attachments: name and bytes (their CRCs checked).
+    /// Attachments: name and bytes (their CRCs checked by mcap's parser).
     pub attachments: Vec<(String, Vec<u8>)>,
     /// Whether the footer points at a summary section.
     pub summary: bool,
@@ -124,13 +124,8 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, McapError> {
                         }
                         Record::Message { header, data } => out.messages.push(linked(&acc, header, data)?),
                         Record::Metadata(m) => out.metadata.push(m),
-                        Record::Attachment { header, data, crc } => {
-                            let calculated = attachment_crc(&header, &data);
-                            if crc != 0 && crc != calculated {
-                                return Err(McapError::BadAttachmentCrc { saved: crc, calculated });
-                            }
-                            out.attachments.push((header.name, data.into_owned()));
-                        }
+                        // mcap's parser has checked the attachment's CRC.
+                        Record::Attachment { header, data, .. } => out.attachments.push((header.name, data.into_owned())),
                         Record::Footer(f) => out.summary = f.summary_start != 0,
                         _ => {}
                     }
@@ -140,20 +135,6 @@ pub(crate) fn scan(bytes: &[u8]) -> Result<Scan, McapError> {
     }
     out.channels = ids.iter().filter_map(|&id| acc.get(id)).collect();
     Ok(out)
-}
-
-/// An attachment's CRC as the specification defines it: over every field before the CRC.
-fn attachment_crc(header: &mcap::records::AttachmentHeader, data: &[u8]) -> u32 {
-    let mut h = crc32fast::Hasher::new();
-    h.update(&header.log_time.to_le_bytes());
-    h.update(&header.create_time.to_le_bytes());
-    for s in [&header.name, &header.media_type] {
-        h.update(&(s.len() as u32).to_le_bytes());
-        h.update(s.as_bytes());
-    }
-    h.update(&(data.len() as u64).to_le_bytes());
-    h.update(data);
-    h.finalize()
 }
 
 /// A message record linked to its channel, which must have been defined before it.

@@ -112,3 +112,13 @@ fn a_world_whose_physics_blows_up_stops_instead_of_panicking() {
         assert!(e.contains("blew up") && e.contains("base_link"), "{file}: {e}");
     }
 }
+
+/// Found by fuzzing the URDF: a link's box of 5e28 m passed and parry panicked (EPA index
+/// out of bounds) at the first contact; shapes and origins are now bounded by 10 m.
+#[test]
+fn a_robot_shape_larger_than_a_robot_is_refused() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/broken/huge_box.urdf");
+    let text = std::fs::read_to_string(dir).unwrap();
+    let e = slhap_sim::scene::validate_urdf(&text, "huge_box.urdf").err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(e.contains("huge_box.urdf") && e.contains("from 0.000001 to 10 m") && e.contains("50000000000000000000000000000"), "{e}");
+}

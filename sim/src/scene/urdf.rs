@@ -64,6 +64,15 @@ pub fn validate_urdf(text: &str, file: &str) -> Result<Robot, SceneError> {
         for (i, g) in l.collision.iter().map(|c| &c.geometry).chain(l.visual.iter().map(|v| &v.geometry)).enumerate() {
             check_geometry(file, line_of("link", &l.name), &format!("link \"{}\" geometry {i}", l.name), g)?;
         }
+        for o in l.collision.iter().map(|c| &c.origin).chain(l.visual.iter().map(|v| &v.origin)).chain([&l.inertial.origin]) {
+            if o.xyz.0.iter().chain(o.rpy.0.iter()).any(|v| !v.is_finite() || v.abs() > MAX_ROBOT_EXTENT) {
+                return Err(err(
+                    "link",
+                    &l.name,
+                    format!("an origin {:?} rpy {:?} is not finite or more than {MAX_ROBOT_EXTENT} m from the link", o.xyz.0, o.rpy.0),
+                ));
+            }
+        }
         for v in &l.visual {
             if let Some(tex) = v.material.as_ref().and_then(|m| m.texture.as_ref()) {
                 check_reference(file, line_of("link", &l.name), &format!("link \"{}\" texture", l.name), &tex.filename)?;
@@ -104,6 +113,13 @@ pub fn validate_urdf(text: &str, file: &str) -> Result<Robot, SceneError> {
         let nums = j.origin.xyz.0.iter().chain(j.origin.rpy.0.iter()).chain(j.axis.xyz.0.iter());
         if nums.into_iter().any(|v| !v.is_finite()) {
             return Err(err("joint", &j.name, "origin and axis must be finite numbers".into()));
+        }
+        if j.origin.xyz.0.iter().any(|v| v.abs() > MAX_ROBOT_EXTENT) {
+            return Err(err(
+                "joint",
+                &j.name,
+                format!("origin {:?} is more than {MAX_ROBOT_EXTENT} m from its parent link", j.origin.xyz.0),
+            ));
         }
         match j.joint_type {
             JointType::Revolute | JointType::Prismatic => {
@@ -169,12 +185,16 @@ pub fn validate_urdf(text: &str, file: &str) -> Result<Robot, SceneError> {
     Ok(robot)
 }
 
+/// The largest size of a link's shape and the farthest joint origin a robot may give (m):
+/// a mobile manipulator, not a building (parry panicked on a box of 5e28 m, found by fuzzing).
+pub const MAX_ROBOT_EXTENT: f64 = 10.0;
+
 fn check_geometry(file: &str, line: Option<usize>, field: &str, g: &Geometry) -> Result<(), SceneError> {
     let positive = |what: &str, v: f64| {
-        if v.is_finite() && v > 0.0 {
+        if v.is_finite() && (1e-6..=MAX_ROBOT_EXTENT).contains(&v) {
             Ok(())
         } else {
-            Err(SceneError::new(file, line, field, format!("{what} must be a positive number, got {v}")))
+            Err(SceneError::new(file, line, field, format!("{what} must be a number from 0.000001 to {MAX_ROBOT_EXTENT} m, got {v}")))
         }
     };
     match g {
