@@ -9,7 +9,7 @@
 //! applied at `t_i`; reward `i` (with the termination flags) received at `t_{i+1}`.
 
 use crate::layout;
-use crate::read::{ReadError, ReadErrorKind, Recording, read_recording_bytes};
+use crate::read::{ReadError, ReadErrorKind, Recording};
 use crate::time::{Stamp, nanos_to_seconds, seconds_to_nanos};
 use crate::write::{DemoHeader, DemoWriter, FileSink, WriteError, WriteErrorKind, WriteSettings, WriteStats};
 use serde::{Deserialize, Serialize};
@@ -315,11 +315,11 @@ pub fn read_episode(path: impl AsRef<Path>) -> Result<Episode, ReadError> {
 
 /// Reads an episode held in memory; `label` names it in errors.
 pub fn read_episode_bytes(label: &str, bytes: &[u8]) -> Result<Episode, ReadError> {
-    let recording = read_recording_bytes(label, bytes)?;
     let fail = |kind: ReadErrorKind| ReadError { file: label.to_string(), kind };
+    let (recording, scan) = crate::read::read_scanned(bytes).map_err(fail)?;
     let mut episode = Episode { recording, observations: Vec::new(), actions: Vec::new(), rewards: Vec::new() };
     let mut seen = [false; 3];
-    for m in crate::chunk::scan(bytes).map_err(|e| fail(e.into()))?.messages {
+    for m in scan.messages {
         let topic = m.channel.topic.as_str();
         let slot = match topic {
             TOPIC_OBSERVATION => 0,

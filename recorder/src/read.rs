@@ -357,10 +357,12 @@ pub fn read_recording(path: impl AsRef<Path>) -> Result<Recording, ReadError> {
 
 /// Reads a finished file held in memory; `label` names it in errors.
 pub fn read_recording_bytes(label: &str, bytes: &[u8]) -> Result<Recording, ReadError> {
-    read_inner(bytes).map_err(|kind| ReadError { file: label.to_string(), kind })
+    read_scanned(bytes).map(|(recording, _)| recording).map_err(|kind| ReadError { file: label.to_string(), kind })
 }
 
-fn read_inner(bytes: &[u8]) -> Result<Recording, ReadErrorKind> {
+/// The recording in `bytes` and the one pass it was read from (the episode reader takes its
+/// agent topics from the same pass).
+pub(crate) fn read_scanned(bytes: &[u8]) -> Result<(Recording, crate::chunk::Scan), ReadErrorKind> {
     // An MCAP start without the closing magic: cut or never finished.
     if bytes.starts_with(MAGIC) && !bytes.ends_with(MAGIC) {
         return Err(ReadErrorKind::NoSummary);
@@ -387,5 +389,5 @@ fn read_inner(bytes: &[u8]) -> Result<Recording, ReadErrorKind> {
         None => RecordingStatus::Unfinished,
     };
     let demonstration = asm.finish(|name| scan.attachments.iter().find(|(n, _)| n == name).map(|(_, d)| d.as_slice()), true)?;
-    Ok(Recording { demonstration, status, counts })
+    Ok((Recording { demonstration, status, counts }, scan))
 }
