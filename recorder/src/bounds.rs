@@ -51,8 +51,8 @@ fn layout(opcode: u8) -> Option<&'static [Field]> {
     })
 }
 
-/// A little-endian length of `n` bytes at `at`, if the body has them.
-fn length(body: &[u8], at: usize, n: usize) -> Option<u64> {
+/// A little-endian unsigned number of `n` (at most 8) bytes at `at`, if the body has them.
+pub(crate) fn length(body: &[u8], at: usize, n: usize) -> Option<u64> {
     let bytes = body.get(at..at.checked_add(n)?)?;
     let mut le = [0u8; 8];
     le[..n].copy_from_slice(bytes);

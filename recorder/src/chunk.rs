@@ -33,23 +33,28 @@ pub(crate) fn chunk_records(body: &[u8]) -> Result<Vec<Record<'static>>, McapErr
         }
     }
     let mut records = Vec::new();
-    let mut rest: &[u8] = &raw;
-    while !rest.is_empty() {
-        if rest.len() < RECORD_PREFIX {
-            return Err(McapError::UnexpectedEoc);
-        }
-        let opcode = rest[0];
-        let mut len = [0u8; 8];
-        len.copy_from_slice(&rest[1..RECORD_PREFIX]);
-        let len = u64::from_le_bytes(len);
-        if len > (rest.len() - RECORD_PREFIX) as u64 {
-            return Err(McapError::RecordTooLarge { opcode, len });
-        }
-        let end = RECORD_PREFIX + len as usize;
-        records.push(crate::bounds::parse_record(opcode, &rest[RECORD_PREFIX..end])?.into_owned());
-        rest = &rest[end..];
+    let mut at = 0;
+    while at < raw.len() {
+        let Some((opcode, body, end)) = record_at(&raw, at) else {
+            return Err(match crate::bounds::length(&raw, at + 1, 8) {
+                Some(len) => McapError::RecordTooLarge { opcode: raw[at], len },
+                None => McapError::UnexpectedEoc,
+            });
+        };
+        records.push(crate::bounds::parse_record(opcode, body)?.into_owned());
+        at = end;
     }
     Ok(records)
+}
+
+/// The whole record at `at` (opcode, body, offset past it); `None` if its prefix or body
+/// runs past the end of `bytes`.
+pub(crate) fn record_at(bytes: &[u8], at: usize) -> Option<(u8, &[u8], usize)> {
+    let opcode = *bytes.get(at)?;
+    let len = usize::try_from(crate::bounds::length(bytes, at + 1, 8)?).ok()?;
+    let start = at + RECORD_PREFIX;
+    let end = start.checked_add(len)?;
+    Some((opcode, bytes.get(start..end)?, end))
 }
 
 /// A chunk's data uncompressed, at most `header.uncompressed_size` bytes.

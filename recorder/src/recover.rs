@@ -161,7 +161,7 @@ pub fn recover_file(path: impl AsRef<Path>) -> Result<RecoveredFile, ReadError> 
 
 /// Scans a cut chunk's surviving bytes for its declared length and log times.
 fn cut_chunk(offset: u64, rest: &[u8]) -> CutChunk {
-    let u64_at = |at: usize| rest.get(at..at + 8).map(|b| u64::from_le_bytes(b.try_into().unwrap_or([0; 8])));
+    let u64_at = |at: usize| crate::bounds::length(rest, at, 8);
     let declared_len = u64_at(1).map(|len| len.saturating_add(RECORD_PREFIX));
     let log_times = u64_at(9).zip(u64_at(17));
     CutChunk { offset, declared_len, available: rest.len() as u64, log_times }
@@ -191,16 +191,6 @@ fn decode_chunk(
     Ok(messages)
 }
 
-/// A whole record at `at`: opcode, body and the offset past it; `None` if its prefix or
-/// body runs past the end of the bytes.
-fn record_at(bytes: &[u8], at: usize) -> Option<(u8, &[u8], usize)> {
-    let prefix = bytes.get(at..at.checked_add(RECORD_PREFIX as usize)?)?;
-    let len = usize::try_from(u64::from_le_bytes(prefix[1..].try_into().ok()?)).ok()?;
-    let start = at + RECORD_PREFIX as usize;
-    let end = start.checked_add(len)?;
-    Some((prefix[0], bytes.get(start..end)?, end))
-}
-
 /// Whether a record of `opcode` reads whole from `body`: the test for where a damaged region
 /// ends. A chunk must decode and pass its CRC; other records must parse within their length.
 fn reads_whole(opcode: u8, body: &[u8]) -> bool {
@@ -213,7 +203,7 @@ fn reads_whole(opcode: u8, body: &[u8]) -> bool {
 
 /// The first offset after `from` where a record reads whole, if any.
 fn next_whole_record(bytes: &[u8], from: usize) -> Option<usize> {
-    (from..bytes.len()).find(|&at| record_at(bytes, at).is_some_and(|(opcode, body, _)| reads_whole(opcode, body)))
+    (from..bytes.len()).find(|&at| crate::chunk::record_at(bytes, at).is_some_and(|(opcode, body, _)| reads_whole(opcode, body)))
 }
 
 /// What the walk collects.
@@ -298,7 +288,7 @@ fn use_record(opcode: u8, body: &[u8], report: &mut RecoveryReport, found: &mut 
 
 /// The log times a chunk's header declares (its first two fields).
 fn chunk_log_times(body: &[u8]) -> (u64, u64) {
-    let u64_at = |at: usize| body.get(at..at + 8).map_or(0, |b| u64::from_le_bytes(b.try_into().unwrap_or([0; 8])));
+    let u64_at = |at: usize| crate::bounds::length(body, at, 8).unwrap_or(0);
     (u64_at(0), u64_at(8))
 }
 
@@ -341,7 +331,7 @@ pub fn recover_bytes(label: &str, bytes: &[u8]) -> RecoveredFile {
             report.stopped_by = Some(McapError::UnexpectedEof.to_string());
             break;
         }
-        let problem = match record_at(bytes, at) {
+        let problem = match crate::chunk::record_at(bytes, at) {
             Some((opcode, body, end)) => match use_record(opcode, body, &mut report, &mut found) {
                 Outcome::Used => {
                     at = end;
