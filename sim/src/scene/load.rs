@@ -272,11 +272,6 @@ fn build(ctx: &Ctx, raw: SceneFile, source: &Source) -> Result<Scene, SceneError
         hand,
         objects,
     };
-    for (i, o) in scene.objects.iter().enumerate() {
-        if let Some(problem) = crate::geometry::shape_problem(&o.shape) {
-            return Err(ctx.err(&root.key("object").index(i), format!("`{}`: {problem}", o.name)));
-        }
-    }
     check_overlaps(ctx, &scene)?;
     Ok(scene)
 }
@@ -468,10 +463,19 @@ fn robot(ctx: &Ctx, p: &FieldPath, r: &super::schema::RobotFile, source: &Source
     })
 }
 
-/// Refuses scenes in which two fixed bodies overlap, or a movable object
-/// starts inside another body.
+/// Refuses scenes with an object whose collision pieces do not all build, in which two fixed
+/// bodies overlap, or a movable object starts inside another body.
 fn check_overlaps(ctx: &Ctx, scene: &Scene) -> Result<(), SceneError> {
-    let parts: Vec<_> = scene.objects.iter().map(|o| crate::geometry::collider_parts(&o.shape)).collect();
+    // Each object's pieces are built once: for the shape check and for the overlaps.
+    let parts: Vec<_> = scene
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| {
+            crate::geometry::try_collider_parts(&o.shape)
+                .map_err(|problem| ctx.err(&FieldPath::default().key("object").index(i), format!("`{}`: {problem}", o.name)))
+        })
+        .collect::<Result<_, _>>()?;
     let placed: Vec<_> = scene.objects.iter().zip(&parts).map(|(o, p)| (p.as_slice(), &o.pose)).collect();
     for (i, j, depth) in crate::query::penetrating_pairs(&placed) {
         let (a, b) = (&scene.objects[i], &scene.objects[j]);
