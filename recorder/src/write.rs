@@ -228,6 +228,15 @@ impl FileSink {
     }
 }
 
+/// Writes `bytes` to `target` whole or not at all, through a [`FileSink`]: under the
+/// temporary name, synced and renamed into place; a folder is refused before writing, and
+/// after a failed write (a full disk) no file is left. Its size in bytes.
+pub fn write_file(target: &Path, bytes: &[u8]) -> Result<u64, WriteError> {
+    let mut sink = FileSink::create(target)?;
+    sink.write_all(bytes).map_err(|e| WriteError { file: target.to_path_buf(), kind: e.into() })?;
+    sink.close()
+}
+
 impl Drop for FileSink {
     fn drop(&mut self) {
         if self.failed {
