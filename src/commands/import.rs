@@ -61,11 +61,10 @@ pub fn run(a: ImportArgs) -> anyhow::Result<()> {
     let kb = slhap_learning::relevance::KnowledgeBase::move_default()?;
     let roles = kb.roles_named_like_frames(&Default::default(), report.frames.iter().map(String::as_str));
     for r in &kb.roles {
-        let frame = roles.get(&r.name).map(str::to_string).or_else(|| r.default.clone());
-        let line = match frame {
-            Some(f) if report.frames.contains(&f) => format!("recorded as `{f}`"),
-            Some(f) => format!("`{f}` is not recorded: give --role {}=FRAME to recommend", r.name),
-            None => format!("no frame named `{}`: give --role {}=FRAME to recommend", r.name, r.name),
+        let line = match kb.resolve_role(&r.name, &roles, "") {
+            Ok(f) if report.frames.contains(&f) => format!("recorded as `{f}`"),
+            Ok(f) => format!("`{f}` is not recorded: give --role {}=FRAME to recommend", r.name),
+            Err(_) => format!("no frame named `{}`: give --role {}=FRAME to recommend", r.name, r.name),
         };
         println!("knowledge-base role {}: {line}", r.name);
     }
