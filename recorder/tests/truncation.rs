@@ -106,23 +106,30 @@ fn a_file_cut_anywhere_gives_back_every_complete_chunk() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// A sample demonstration of `frames` frames written in 24 KiB chunks to a scratch folder:
+/// the folder, the file's bytes, its chunk indexes and each chunk's message count.
+fn chunked_file(name: &str, seed: u64, frames: usize) -> (std::path::PathBuf, Vec<u8>, Vec<mcap::records::ChunkIndex>, Vec<usize>) {
+    let dir = common::scratch_dir(name);
+    let path = dir.join(format!("{name}.mcap"));
+    let settings = WriteSettings { chunk_size: 24 * 1024, ..WriteSettings::default() };
+    write_demonstration_with(&path, &sample_demonstration(seed, frames), &settings).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let summary = Summary::read(&bytes).unwrap().unwrap();
+    let per_chunk = summary.chunk_indexes.iter().map(|c| summary.stream_chunk(&bytes, c).unwrap().count()).collect();
+    (dir, bytes, summary.chunk_indexes, per_chunk)
+}
+
 #[test]
 fn a_damaged_chunk_is_reported_and_the_others_recovered() {
-    let dir = common::scratch_dir("damaged");
-    let path = dir.join("d.mcap");
-    write_demonstration_with(&path, &sample_demonstration(22, 800), &WriteSettings { chunk_size: 24 * 1024, ..WriteSettings::default() })
-        .unwrap();
-    let mut bytes = std::fs::read(&path).unwrap();
-    let summary = Summary::read(&bytes).unwrap().unwrap();
-    let victim = &summary.chunk_indexes[3];
-    let per_chunk: Vec<usize> = summary.chunk_indexes.iter().map(|c| summary.stream_chunk(&bytes, c).unwrap().count()).collect();
+    let (dir, mut bytes, chunks, per_chunk) = chunked_file("damaged", 22, 800);
+    let victim = &chunks[3];
     // One byte in the middle of the chunk's compressed data.
     let at = (victim.chunk_start_offset + victim.chunk_length / 2) as usize;
     bytes[at] ^= 0x5a;
     let r = recover_bytes("damaged", &bytes);
     assert_eq!(r.report.bad_chunks.len(), 1, "{:?}", r.report);
     assert_eq!(r.report.bad_chunks[0].offset, victim.chunk_start_offset);
-    assert_eq!(r.report.complete_chunks, summary.chunk_indexes.len() - 1);
+    assert_eq!(r.report.complete_chunks, chunks.len() - 1);
     assert_eq!(r.report.recovered_messages, per_chunk.iter().sum::<usize>() - per_chunk[3]);
     // The chunk's bytes are lost, and only them (issue 16, item 8: this said 0 bytes lost).
     assert!(!r.report.is_whole() && r.report.end_magic);
@@ -138,15 +145,8 @@ fn a_damaged_chunk_is_reported_and_the_others_recovered() {
 /// intact chunks after it were dropped) and was reported as "0 bytes lost".
 #[test]
 fn a_zeroed_region_loses_only_the_chunks_it_touches() {
-    let dir = common::scratch_dir("zeroed");
-    let path = dir.join("z.mcap");
-    write_demonstration_with(&path, &sample_demonstration(23, 2000), &WriteSettings { chunk_size: 24 * 1024, ..WriteSettings::default() })
-        .unwrap();
-    let mut bytes = std::fs::read(&path).unwrap();
-    let summary = Summary::read(&bytes).unwrap().unwrap();
-    let chunks = &summary.chunk_indexes;
+    let (dir, mut bytes, chunks, per_chunk) = chunked_file("zeroed", 23, 2000);
     assert!(chunks.len() >= 10);
-    let per_chunk: Vec<usize> = chunks.iter().map(|c| summary.stream_chunk(&bytes, c).unwrap().count()).collect();
     let start = (chunks[3].chunk_start_offset + chunks[3].chunk_length / 2) as usize;
     let end = start + 4096;
     bytes[start..end].fill(0);
