@@ -69,19 +69,41 @@ pub struct RelevanceConfig {
     pub change_test: ChangeTest,
     /// Penalise (+1 per feature) templates of a part whose own motion features did not change.
     pub part_gate: bool,
+    /// Raise the entropy of a feature seen in fewer demonstrations than the others by the
+    /// Miller–Madow bias difference (see `stages`), so gaps in the data do not make a feature
+    /// look more consistent than it is. No effect when no value is missing.
+    #[serde(default = "yes")]
+    pub gap_correction: bool,
+}
+
+fn yes() -> bool {
+    true
 }
 
 impl Default for RelevanceConfig {
     fn default() -> Self {
-        Self { quantiser: Quantiser { bins: 9, shifts: 4 }, alpha: 0.2, change_test: ChangeTest::PairedChange, part_gate: true }
+        Self {
+            quantiser: Quantiser { bins: 9, shifts: 4 },
+            alpha: 0.2,
+            change_test: ChangeTest::PairedChange,
+            part_gate: true,
+            gap_correction: true,
+        }
     }
 }
 
 impl RelevanceConfig {
     /// The original code's choices where they are well defined: 9 plain bins, mean-difference
-    /// change test, no part gate, α → 0⁺ (here 1e-9: a tie-break by L only).
+    /// change test, no part gate, α → 0⁺ (here 1e-9: a tie-break by L only). The original
+    /// code has no rule for missing values (it stops); the gap correction is kept.
     pub fn original() -> Self {
-        Self { quantiser: Quantiser { bins: 9, shifts: 1 }, alpha: 1e-9, change_test: ChangeTest::MeanDifference, part_gate: false }
+        Self {
+            quantiser: Quantiser { bins: 9, shifts: 1 },
+            alpha: 1e-9,
+            change_test: ChangeTest::MeanDifference,
+            part_gate: false,
+            gap_correction: true,
+        }
     }
 
     /// Checks that bins ≥ 1, shifts ≥ 1 and α is finite and ≥ 0.

@@ -145,3 +145,13 @@ pub enum RelevanceError {
 
 /// Result type of the relevance module.
 pub type Result<T> = std::result::Result<T, RelevanceError>;
+
+/// `Ok(None)` where `r` failed only because a value is missing or null (a lost marker, an
+/// unpublished joint), so the caller can leave that snapshot out; every other error stays one.
+pub fn unless_missing<T>(r: Result<T>) -> Result<Option<T>> {
+    match r {
+        Ok(v) => Ok(Some(v)),
+        Err(RelevanceError::MissingValue { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
+}

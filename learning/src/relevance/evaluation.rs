@@ -18,7 +18,7 @@ use crate::relevance::error::{RelevanceError, Result};
 use crate::relevance::features::FeatureTable;
 use crate::relevance::knowledge_base::KnowledgeBase;
 use crate::relevance::labels::ExperimentLabels;
-use crate::relevance::ranking::{Assessment, rank};
+use crate::relevance::ranking::{Assessment, Ranking, rank};
 use crate::relevance::roles::FrameRoles;
 use crate::relevance::snapshot::Demonstration;
 
@@ -73,11 +73,122 @@ pub struct EvaluationRow {
     pub winners: Vec<WinnerCount>,
 }
 
-struct DrawResult {
-    winner: String,
-    win: bool,
-    ndcg1: f64,
-    ndcg3: f64,
+/// The winners over random draws for one demonstration count and measure, without labels.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WinnerRow {
+    /// Demonstrations per draw.
+    pub demonstrations: usize,
+    /// Measure used.
+    pub measure: Measure,
+    /// Number of draws.
+    pub draws: usize,
+    /// Winning templates, most frequent first (ties by name).
+    pub winners: Vec<WinnerCount>,
+    /// Draws in which no template was rankable (every template had a feature seen in fewer than 2).
+    pub no_winner: usize,
+}
+
+impl WinnerRow {
+    /// The most frequent winner and the fraction of draws it won.
+    pub fn top(&self) -> Option<(&str, f64)> {
+        self.winners.first().map(|w| (w.template.as_str(), w.draws as f64 / self.draws as f64))
+    }
+}
+
+/// Checks a spec against a pool of `pool` demonstrations.
+fn check_spec(config: &RelevanceConfig, spec: &EvaluationSpec, pool: usize) -> Result<()> {
+    config.validate()?;
+    if spec.draws == 0 {
+        return Err(RelevanceError::InvalidConfig("draws is 0, expected at least 1".into()));
+    }
+    if spec.measures.is_empty() {
+        return Err(RelevanceError::InvalidConfig("no measures given, expected entropy and/or conditional".into()));
+    }
+    for &n in &spec.counts {
+        if n < 2 {
+            return Err(RelevanceError::TooFewDemonstrations { got: n, need: 2 });
+        }
+        if n > pool {
+            return Err(RelevanceError::InvalidConfig(format!("count {n} exceeds the pool of {pool} demonstrations")));
+        }
+    }
+    Ok(())
+}
+
+/// Ranks `spec.draws` random subsets of `pool` per count and applies `score` to each ranking.
+///
+/// Returns, per count in `spec.counts` order, per draw, per measure, `(winner, score)`.
+fn draw<T: Send>(
+    kb: &KnowledgeBase,
+    roles: &FrameRoles,
+    pool: &[Demonstration],
+    config: &RelevanceConfig,
+    spec: &EvaluationSpec,
+    score: impl Fn(&Ranking) -> Result<T> + Sync,
+) -> Result<Vec<Vec<Vec<(Option<String>, T)>>>> {
+    check_spec(config, spec, pool.len())?;
+    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
+    let jobs: Vec<Vec<usize>> =
+        spec.counts.iter().flat_map(|&n| (0..spec.draws).map(|_| sample(&mut rng, pool.len(), n).into_vec()).collect::<Vec<_>>()).collect();
+    let results: Vec<Result<Vec<(Option<String>, T)>>> = jobs
+        .par_iter()
+        .map(|idx| {
+            let subset: Vec<&Demonstration> = idx.iter().map(|&i| &pool[i]).collect();
+            let table = FeatureTable::compute_refs(kb, roles, &subset)?;
+            let assessment = Assessment::new(kb, &table, config)?;
+            spec.measures
+                .iter()
+                .map(|&m| {
+                    let r = rank(kb, &assessment, config, m)?;
+                    Ok((r.winner().map(|w| w.template.clone()), score(&r)?))
+                })
+                .collect()
+        })
+        .collect();
+    let mut results: Vec<Vec<(Option<String>, T)>> = results.into_iter().collect::<Result<_>>()?;
+    let mut blocks = Vec::with_capacity(spec.counts.len());
+    for _ in &spec.counts {
+        let rest = results.split_off(spec.draws);
+        blocks.push(std::mem::replace(&mut results, rest));
+    }
+    Ok(blocks)
+}
+
+/// Winner counts of measure `mi` over one block of draws.
+fn winners_of<T>(block: &[Vec<(Option<String>, T)>], mi: usize) -> (Vec<WinnerCount>, usize) {
+    let mut counts: BTreeMap<&str, usize> = BTreeMap::new();
+    let mut none = 0;
+    for d in block {
+        match &d[mi].0 {
+            Some(w) => *counts.entry(w.as_str()).or_default() += 1,
+            None => none += 1,
+        }
+    }
+    let mut winners: Vec<WinnerCount> = counts.into_iter().map(|(t, c)| WinnerCount { template: t.to_string(), draws: c }).collect();
+    winners.sort_by(|a, b| b.draws.cmp(&a.draws).then(a.template.cmp(&b.template)));
+    (winners, none)
+}
+
+/// How often each template wins over random subsets of `pool` (a recording without labels).
+///
+/// Rows come in the order of `spec.counts`, then `spec.measures`; the draws are those
+/// `evaluate` makes with the same spec.
+pub fn draw_winners(
+    kb: &KnowledgeBase,
+    roles: &FrameRoles,
+    pool: &[Demonstration],
+    config: &RelevanceConfig,
+    spec: &EvaluationSpec,
+) -> Result<Vec<WinnerRow>> {
+    let blocks = draw(kb, roles, pool, config, spec, |_| Ok(()))?;
+    let mut rows = Vec::new();
+    for (block, &n) in blocks.iter().zip(&spec.counts) {
+        for (mi, &measure) in spec.measures.iter().enumerate() {
+            let (winners, no_winner) = winners_of(block, mi);
+            rows.push(WinnerRow { demonstrations: n, measure, draws: spec.draws, winners, no_winner });
+        }
+    }
+    Ok(rows)
 }
 
 /// Evaluates the recommender on random subsets of `pool` for one experiment.
@@ -91,64 +202,18 @@ pub fn evaluate(
     config: &RelevanceConfig,
     spec: &EvaluationSpec,
 ) -> Result<Vec<EvaluationRow>> {
-    config.validate()?;
-    if spec.draws == 0 {
-        return Err(RelevanceError::InvalidConfig("draws is 0, expected at least 1".into()));
-    }
-    if spec.measures.is_empty() {
-        return Err(RelevanceError::InvalidConfig("no measures given, expected entropy and/or conditional".into()));
-    }
-    for &n in &spec.counts {
-        if n < 2 {
-            return Err(RelevanceError::TooFewDemonstrations { got: n, need: 2 });
-        }
-        if n > pool.len() {
-            return Err(RelevanceError::InvalidConfig(format!("count {n} exceeds the pool of {} demonstrations", pool.len())));
-        }
-    }
-    let mut rng = ChaCha8Rng::seed_from_u64(spec.seed);
-    let jobs: Vec<(usize, Vec<usize>)> = spec
-        .counts
-        .iter()
-        .flat_map(|&n| (0..spec.draws).map(|_| (n, sample(&mut rng, pool.len(), n).into_vec())).collect::<Vec<_>>())
-        .collect();
-    let results: Vec<Result<Vec<DrawResult>>> = jobs
-        .par_iter()
-        .map(|(_, idx)| {
-            let subset: Vec<&Demonstration> = idx.iter().map(|&i| &pool[i]).collect();
-            let table = FeatureTable::compute_refs(kb, roles, &subset)?;
-            let assessment = Assessment::new(kb, &table, config)?;
-            spec.measures
-                .iter()
-                .map(|&m| {
-                    let r = rank(kb, &assessment, config, m)?;
-                    Ok(DrawResult {
-                        winner: r.winner().map(|w| w.template.clone()).unwrap_or_default(),
-                        win: labels.is_win(&r),
-                        ndcg1: labels.ndcg(&r, 1)?,
-                        ndcg3: labels.ndcg(&r, 3)?,
-                    })
-                })
-                .collect()
-        })
-        .collect();
-    let results: Vec<Vec<DrawResult>> = results.into_iter().collect::<Result<_>>()?;
+    let blocks = draw(kb, roles, pool, config, spec, |r| Ok((labels.is_win(r), labels.ndcg(r, 1)?, labels.ndcg(r, 3)?)))?;
     let mut rows = Vec::new();
-    for (ci, &n) in spec.counts.iter().enumerate() {
-        let block = &results[ci * spec.draws..(ci + 1) * spec.draws];
+    for (block, &n) in blocks.iter().zip(&spec.counts) {
         for (mi, &measure) in spec.measures.iter().enumerate() {
-            let mut winners: BTreeMap<&str, usize> = BTreeMap::new();
+            let (winners, _) = winners_of(block, mi);
             let (mut wins, mut n1, mut n3) = (0, 0.0, 0.0);
             for draw in block {
-                let d = &draw[mi];
-                *winners.entry(d.winner.as_str()).or_default() += 1;
-                wins += usize::from(d.win);
-                n1 += d.ndcg1;
-                n3 += d.ndcg3;
+                let (win, a, b) = draw[mi].1;
+                wins += usize::from(win);
+                n1 += a;
+                n3 += b;
             }
-            let mut winners: Vec<WinnerCount> =
-                winners.into_iter().map(|(t, c)| WinnerCount { template: t.to_string(), draws: c }).collect();
-            winners.sort_by(|a, b| b.draws.cmp(&a.draws).then(a.template.cmp(&b.template)));
             let d = spec.draws as f64;
             rows.push(EvaluationRow {
                 experiment: labels.name.clone(),

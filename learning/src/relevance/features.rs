@@ -16,13 +16,18 @@
 //!   the frame travelled (its travel distance, `travel`), not whether this component did: a
 //!   taught move straight ahead has a constant zero sideways component, which is consistent,
 //!   not unchanged.
+//! - Missing values (a marker the tracker lost, joints not published at that moment): a
+//!   demonstration enters a feature's column only where the feature can be computed at both
+//!   its start and its end; `present` lists which ones. The hemisphere reference of a frame is
+//!   the end quaternion of the first demonstration that has it. Every other bad value (NaN, a
+//!   non-unit quaternion) is still an error naming the snapshot.
 
 use std::collections::BTreeMap;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::relevance::error::{RelevanceError, Result};
+use crate::relevance::error::{RelevanceError, Result, unless_missing};
 use crate::relevance::knowledge_base::{Axis, FeatureKind, KnowledgeBase, QuatComponent};
 use crate::relevance::orientation::{aligned_components, folded_angle, from_components};
 use crate::relevance::roles::FrameRoles;
@@ -45,6 +50,9 @@ pub struct FeatureColumn {
     pub travel: Option<Vec<f64>>,
     /// Smallest change that counts as a change (from the knowledge base).
     pub resolution: f64,
+    /// Indices of the demonstrations the values come from (those where the feature can be
+    /// computed at start and end), ascending; `start`, `end` and `travel` follow this order.
+    pub present: Vec<usize>,
 }
 
 /// A feature with its roles resolved to frame names.
@@ -104,14 +112,19 @@ impl FeatureEvaluator {
         self
     }
 
-    /// Sets the hemisphere reference of every frame with `orientation` features from `snapshot`.
-    pub fn reference_from(&mut self, snapshot: &SnapshotReader<'_>) -> Result<()> {
+    /// Sets the hemisphere reference of every frame with `orientation` features from the first
+    /// of `snapshots` that has the frame (a frame in none of them keeps no reference).
+    pub fn reference_from(&mut self, snapshots: &[SnapshotReader<'_>]) -> Result<()> {
         for (name, r) in self.names.iter().zip(&self.resolved) {
             if let Resolved::Orientation { frame, .. } = r
                 && !self.reference.contains_key(frame)
             {
-                let q = snapshot.rotation(frame, name)?;
-                self.reference.insert(frame.clone(), q);
+                for snapshot in snapshots {
+                    if let Some(q) = unless_missing(snapshot.rotation(frame, name))? {
+                        self.reference.insert(frame.clone(), q);
+                        break;
+                    }
+                }
             }
         }
         Ok(())
@@ -239,30 +252,35 @@ impl FeatureTable {
                 )
             })
             .collect();
-        eval.reference_from(&readers[0].1)?;
+        let ends: Vec<SnapshotReader<'_>> = readers.iter().map(|(_, e)| *e).collect();
+        eval.reference_from(&ends)?;
         let mut columns = Vec::with_capacity(names.len());
         for (index, name) in names.iter().enumerate() {
+            let displacement = eval.is_displacement(index);
+            let mut present = Vec::with_capacity(demos.len());
             let mut start = Vec::with_capacity(demos.len());
             let mut end = Vec::with_capacity(demos.len());
-            for (s, e) in &readers {
-                start.push(eval.value(index, s, e, Phase::Start)?);
-                end.push(eval.value(index, s, e, Phase::End)?);
-            }
-            let travel = if eval.is_displacement(index) {
-                let mut v = Vec::with_capacity(demos.len());
-                for (s, e) in &readers {
-                    v.push(eval.travel(index, s, e)?);
+            let mut travel = Vec::new();
+            for (d, (s, e)) in readers.iter().enumerate() {
+                let value = |phase| eval.value(index, s, e, phase);
+                let Some(v0) = unless_missing(value(Phase::Start))? else { continue };
+                let Some(v1) = unless_missing(value(Phase::End))? else { continue };
+                if displacement {
+                    let Some(t) = unless_missing(eval.travel(index, s, e))? else { continue };
+                    travel.push(t);
                 }
-                Some(v)
-            } else {
-                None
-            };
-            let spread_reference = if eval.is_displacement(index) {
-                let mut v = Vec::with_capacity(demos.len() * (demos.len() - 1));
-                for (i, (s, _)) in readers.iter().enumerate() {
-                    for (j, (_, e)) in readers.iter().enumerate() {
+                present.push(d);
+                start.push(v0);
+                end.push(v1);
+            }
+            // A displacement's mismatched pairs (start of i, end of j ≠ i) among the demonstrations
+            // that have it: both snapshots of each hold the frame, so every pair computes.
+            let spread_reference = if displacement {
+                let mut v = Vec::with_capacity(present.len() * present.len().saturating_sub(1));
+                for &i in &present {
+                    for &j in &present {
                         if i != j {
-                            v.push(eval.value(index, s, e, Phase::End)?);
+                            v.push(eval.value(index, &readers[i].0, &readers[j].1, Phase::End)?);
                         }
                     }
                 }
@@ -275,8 +293,9 @@ impl FeatureTable {
                 start,
                 end,
                 spread_reference,
-                travel,
+                travel: displacement.then_some(travel),
                 resolution: eval.resolution(index),
+                present,
             });
         }
         Ok(Self { columns, orientation_reference: eval.reference(), demonstrations: demos.len() })
@@ -365,19 +384,32 @@ mod tests {
     }
 
     #[test]
-    fn missing_value_names_the_snapshot_and_feature() {
+    fn a_missing_value_leaves_that_demonstration_out_of_its_features_only() {
         let kb = KnowledgeBase::move_default().unwrap();
         let roles = FrameRoles::objects("box", "cup");
         let mut demos = vec![
             demo(([0.0, 0.0, 0.1], 0.0), ([1.0, 2.0, 0.1], 0.0), [4.0, 2.0, 0.7]),
             demo(([1.0, 1.0, 0.1], 0.0), ([1.0, 2.0, 0.1], 0.0), [1.0, 2.0, 0.5]),
+            demo(([2.0, 1.0, 0.1], 0.0), ([1.0, 2.0, 0.1], 0.0), [3.0, 2.0, 0.5]),
         ];
         demos[1].end.0.insert("box_x".into(), None);
+        demos[2].start.0.remove("arm_joint_2");
+        let t = FeatureTable::compute(&kb, &roles, &demos).unwrap();
+        let col = |n: &str| t.column(n).unwrap();
+        assert_eq!(col("tool_tip_object_1_distance").present, vec![0, 2]);
+        assert_eq!(col("tool_tip_object_1_distance").end.len(), 2);
+        assert_eq!(col("arm_joint_2").present, vec![0, 1]);
+        assert_eq!(col("arm_joint_1").present, vec![0, 1, 2]);
+        assert_eq!(col("base_x").end, vec![1.0, 1.0, 1.0]);
+        // The base's hemisphere reference comes from the first end that has its quaternion.
+        demos[0].end.0.insert("base_link_ow".into(), None);
+        let t = FeatureTable::compute(&kb, &roles, &demos).unwrap();
+        assert_eq!(t.orientation_reference.get("base_link"), Some(&[0.0, 0.0, 0.0, 1.0]));
+        assert_eq!(t.column("base_qz").unwrap().present, vec![1, 2]);
+        // Any other bad value is still an error naming the snapshot and the feature.
+        demos[2].end.set("box_y", f64::NAN);
         let e = FeatureTable::compute(&kb, &roles, &demos).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "demonstration 1, end snapshot: value 'box_x' is missing or null (needed by feature 'tool_tip_object_1_distance')"
-        );
+        assert!(e.to_string().starts_with("demonstration 2, end snapshot: value 'box_y' is NaN, expected a finite number"), "{e}");
     }
 
     #[test]

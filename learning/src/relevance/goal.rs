@@ -25,7 +25,7 @@ use std::collections::BTreeMap;
 use nalgebra::{UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::relevance::error::{RelevanceError, Result};
+use crate::relevance::error::{RelevanceError, Result, unless_missing};
 use crate::relevance::features::{FeatureEvaluator, FeatureTable, evaluate_query};
 use crate::relevance::knowledge_base::{FeatureKind, KnowledgeBase, Metric, TemplateType};
 use crate::relevance::orientation::{aligned_components, from_components, mean_rotation, with_angle_from};
@@ -130,6 +130,9 @@ pub fn predict_goal(kb: &KnowledgeBase, roles: &FrameRoles, demos: &[Demonstrati
         let col =
             table.column(n).ok_or_else(|| RelevanceError::UnknownFeature { template: template.to_string(), feature: n.to_string() })?;
         let def_res = kb.feature(n).map_or(0.0, |d| d.resolution);
+        if col.end.len() < 2 {
+            return Err(RelevanceError::TooFewDemonstrations { got: col.end.len(), need: 2 });
+        }
         targets.push(FeatureTarget {
             feature: n.to_string(),
             value: mean(&col.end),
@@ -204,12 +207,14 @@ pub fn predict_goal(kb: &KnowledgeBase, roles: &FrameRoles, demos: &[Demonstrati
             let po = now.position(&r.other, feature)?;
             let qo = now.rotation(&r.other, feature)?;
             if let Some((d_t, planar, ref fname)) = r.distance {
+                // Demonstrations whose end lacks the frame or the object are left out; the
+                // target check above made sure at least two have both.
                 let mut offsets = Vec::with_capacity(ends.len());
                 for e in &ends {
-                    let pf = e.position(frame, fname)?;
-                    let poi = e.position(&r.other, fname)?;
-                    let qoi = e.rotation(&r.other, fname)?;
-                    offsets.push(qoi.inverse() * (pf - poi));
+                    let offset = || Ok(e.rotation(&r.other, fname)?.inverse() * (e.position(frame, fname)? - e.position(&r.other, fname)?));
+                    if let Some(o) = unless_missing(offset())? {
+                        offsets.push(o);
+                    }
                 }
                 let mean_off = offsets.iter().sum::<Vector3<f64>>() / offsets.len() as f64;
                 let mut dir = qo * mean_off;
@@ -241,9 +246,10 @@ pub fn predict_goal(kb: &KnowledgeBase, roles: &FrameRoles, demos: &[Demonstrati
             if let Some((a_t, ref fname)) = r.angle {
                 let mut rels = Vec::with_capacity(ends.len());
                 for e in &ends {
-                    let qf = e.rotation(frame, fname)?;
-                    let qoi = e.rotation(&r.other, fname)?;
-                    rels.push(qoi.inverse() * qf);
+                    let relative = || Ok(e.rotation(&r.other, fname)?.inverse() * e.rotation(frame, fname)?);
+                    if let Some(q) = unless_missing(relative())? {
+                        rels.push(q);
+                    }
                 }
                 // At least two demonstrations (checked by FeatureTable::compute), so the mean exists
                 // unless the relative rotations cancel exactly; then keep the current orientation.

@@ -6,8 +6,12 @@
 //! tool-tip templates relative to the object are exactly as consistent as the base's; the
 //! gate encodes that a template of the arm describes a motion *of the arm*.
 //! Ties in β are broken by more features first, then by knowledge-base order.
-
-use std::cmp::Ordering;
+//!
+//! Missing values: each feature is scored on the demonstrations that have it, with the gap
+//! correction of `stages`; a template's `demonstrations` is the fewest any of its features was
+//! scored on. A template with a feature seen in fewer than 2 demonstrations is not rankable:
+//! it is listed after every rankable template, in knowledge-base order, with infinite cost
+//! and β (JSON null), and never wins.
 
 use serde::{Deserialize, Serialize};
 
@@ -43,7 +47,7 @@ impl Assessment {
     /// Runs the three stages on every column of `table`.
     pub fn new(kb: &KnowledgeBase, table: &FeatureTable, config: &RelevanceConfig) -> Result<Self> {
         config.validate()?;
-        let features: Vec<FeatureRelevance> = table.columns.iter().map(|c| assess_feature(c, config)).collect();
+        let features: Vec<FeatureRelevance> = table.columns.iter().map(|c| assess_feature(c, config, table.demonstrations)).collect();
         let parts = kb
             .parts
             .iter()
@@ -93,6 +97,10 @@ pub struct TemplateScore {
     pub unconverged: usize,
     /// Whether the template's part moved (false: the part gate applied).
     pub part_moved: bool,
+    /// The fewest demonstrations any of its features was scored on (the others lack a value).
+    pub demonstrations: usize,
+    /// Whether every feature was seen in at least 2 demonstrations; if not, cost and β are infinite.
+    pub rankable: bool,
 }
 
 /// Templates ranked best first under one measure.
@@ -107,9 +115,9 @@ pub struct Ranking {
 }
 
 impl Ranking {
-    /// The most relevant template T* (a ranking of a validated knowledge base is never empty).
+    /// The most relevant template T* (`None` when no template is rankable).
     pub fn winner(&self) -> Option<&TemplateScore> {
-        self.scores.first()
+        self.scores.first().filter(|s| s.rankable)
     }
 
     /// Template names, best first.
@@ -132,14 +140,21 @@ pub fn rank(kb: &KnowledgeBase, assessment: &Assessment, config: &RelevanceConfi
         let mut cost = 0.0;
         let mut unchanged = 0;
         let mut unconverged = 0;
+        let mut demonstrations = assessment.demonstrations;
+        let mut rankable = true;
         for f in &t.features {
             let r = assessment.feature(f).ok_or_else(|| RelevanceError::UnknownFeature { template: t.name.clone(), feature: f.clone() })?;
             cost += r.cost(measure);
             unchanged += usize::from(!r.changed);
             unconverged += usize::from(!r.converged);
+            demonstrations = demonstrations.min(r.demonstrations);
+            rankable &= r.assessable;
             if !part_moved {
                 cost += 1.0;
             }
+        }
+        if !rankable {
+            cost = f64::INFINITY;
         }
         let l = t.features.len();
         scored.push((
@@ -156,10 +171,16 @@ pub fn rank(kb: &KnowledgeBase, assessment: &Assessment, config: &RelevanceConfi
                 unchanged,
                 unconverged,
                 part_moved,
+                demonstrations,
+                rankable,
             },
         ));
     }
-    scored.sort_by(|(oa, a), (ob, b)| a.beta.total_cmp(&b.beta).then(b.features.cmp(&a.features)).then(oa.cmp(ob)).then(Ordering::Equal));
+    // Rankable first; among the rest (β = ∞) knowledge-base order.
+    scored.sort_by(|(oa, a), (ob, b)| {
+        let by_size = if a.rankable { b.features.cmp(&a.features) } else { std::cmp::Ordering::Equal };
+        b.rankable.cmp(&a.rankable).then(a.beta.total_cmp(&b.beta)).then(by_size).then(oa.cmp(ob))
+    });
     Ok(Ranking { measure, alpha: config.alpha, scores: scored.into_iter().map(|(_, s)| s).collect() })
 }
 
@@ -244,6 +265,7 @@ features = ["g"]
                     spread_reference: s.to_vec(),
                     travel: None,
                     resolution: 0.01,
+                    present: (0..s.len()).collect(),
                 })
                 .collect(),
             orientation_reference: Default::default(),
@@ -307,5 +329,30 @@ features = ["g"]
         let t = table(&[("f1", &[0.0, 1.0], &[0.0, 1.0]), ("f2", &[0.0, 1.0], &[0.0, 1.0]), ("g", &[0.0, 1.0], &[0.0, 1.0])]);
         let bad = RelevanceConfig { alpha: f64::NAN, ..RelevanceConfig::default() };
         assert!(matches!(Assessment::new(&kb, &t, &bad), Err(RelevanceError::InvalidConfig(_))));
+    }
+
+    #[test]
+    fn a_template_seen_in_one_demonstration_is_listed_last_as_not_rankable() {
+        let kb = KnowledgeBase::from_toml_str(KB).unwrap();
+        let mut t = table(&[("f1", &[0.0, 9.0, 3.0], &[5.0, 5.0, 5.0]), ("f2", &[1.0], &[2.0]), ("g", &[0.5, 0.8, 0.1], &[0.5, 0.9, 0.1])]);
+        t.columns[1].present = vec![2];
+        let cfg = RelevanceConfig::default();
+        let a = Assessment::new(&kb, &t, &cfg).unwrap();
+        let r = rank(&kb, &a, &cfg, Measure::Entropy).unwrap();
+        assert_eq!(r.names(), vec!["one", "still", "both"]);
+        assert_eq!(r.winner().unwrap().template, "one");
+        let both = &r.scores[2];
+        assert!(!both.rankable && both.beta.is_infinite());
+        assert_eq!((both.demonstrations, r.scores[0].demonstrations), (1, 3));
+        assert!(serde_json::to_value(both).unwrap()["beta"].is_null());
+        // No rankable template: no winner.
+        for c in &mut t.columns {
+            c.start.truncate(1);
+            c.end.truncate(1);
+            c.spread_reference.truncate(1);
+            c.present.truncate(1);
+        }
+        let a = Assessment::new(&kb, &t, &cfg).unwrap();
+        assert!(rank(&kb, &a, &cfg, Measure::Entropy).unwrap().winner().is_none());
     }
 }
