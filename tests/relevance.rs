@@ -170,6 +170,122 @@ fn importer_path_gives_a_ranking_end_to_end() {
     assert_eq!(r["ranking"]["scores"].as_array().unwrap().len(), 2);
 }
 
+/// The committed files in the original recorder's format: 12 arm-relative demonstrations
+/// (`generate-moves --seed 11`) written by tests/data/original_format.py (seed 11) with gaps,
+/// or, with `complete`, without them. Returns (initial, final).
+fn original_format(complete: bool) -> (String, String) {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/original_format");
+    let p = if complete { "complete_" } else { "" };
+    (d.join(format!("{p}initial.json")).display().to_string(), d.join(format!("{p}final.json")).display().to_string())
+}
+
+fn import_original(complete: bool, out: &str) -> String {
+    let (initial, fin) = original_format(complete);
+    let out = tmp(out).display().to_string();
+    slhap(&["import-snapshots", &initial, &fin, "--out", &out]);
+    out
+}
+
+/// The expected template's win fraction with 3 demonstrations over 400 draws, per measure.
+fn wins_with_three(file: &str, rule: &str) -> (f64, f64) {
+    let d =
+        json(&slhap(&["recommend", file, "--counts", "3", "--draws", "400", "--experiment", "arm-relative", "--gap-rule", rule, "--json"]));
+    let f = |m: &str| d["rows"].as_array().unwrap().iter().find(|r| r["measure"] == m).unwrap()["win_fraction"].as_f64().unwrap();
+    (f("entropy"), f("conditional"))
+}
+
+#[test]
+fn original_format_files_import_and_rank_as_they_are_for_every_demonstration_count() {
+    // Issue 17: a string `state` field, 7-number poses, objects named like the roles, objects,
+    // joints and links missing from some snapshots; no hand edits and no --role.
+    let gaps = import_original(false, "original_gaps.mcap");
+    let (initial, fin) = original_format(false);
+    let summary = slhap(&["import-snapshots", &initial, &fin, "--out", &tmp("original_again.mcap").display().to_string()]);
+    assert!(summary.contains("kept as labels (not numbers): state"), "{summary}");
+    assert!(summary.contains("object_1_x: 2 of 24 snapshots (demonstration 0 start, 5 end)"), "{summary}");
+    assert!(summary.contains("knowledge-base role object_1: recorded as `object_1`"), "{summary}");
+    for n in 2..=12 {
+        let r = json(&slhap(&["recommend", &gaps, "--demos", &n.to_string(), "--json"]));
+        assert_eq!(r["demonstrations"], n);
+        assert_eq!((r["roles"]["object_1"].as_str(), r["roles"]["object_2"].as_str()), (Some("object_1"), Some("object_2")));
+        let scores = r["ranking"]["scores"].as_array().unwrap();
+        assert_eq!(scores.len(), 27);
+        assert_eq!(scores[0]["rankable"], true, "{n} demonstrations");
+        if n == 12 {
+            assert_eq!(scores[0]["template"], "arm_relative_pose_object_1");
+            // Demonstration 5's joints were not published at its start: the joints template is
+            // scored on the other 11, and the output says so.
+            let joints = scores.iter().find(|s| s["template"] == "arm_joints").unwrap();
+            assert_eq!(joints["demonstrations"], 11);
+            assert_eq!(r["ranking"]["carried"].as_array().unwrap().len(), 4);
+        }
+    }
+    // Draws over the file, per count, without labels: the winner's frequency.
+    let d = json(&slhap(&["recommend", &gaps, "--counts", "2..12", "--draws", "20", "--json"]));
+    let rows = d["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 22);
+    assert!(d["expected"].is_null() && rows[0]["win_fraction"].is_null());
+    let last = &rows[20];
+    assert_eq!((last["demonstrations"].as_u64(), last["measure"].as_str()), (Some(12), Some("entropy")));
+    assert_eq!((last["winners"][0]["template"].as_str(), last["top_fraction"].as_f64()), (Some("arm_relative_pose_object_1"), Some(1.0)));
+    let text = slhap(&["recommend", &gaps, "--counts", "2,3", "--draws", "20"]);
+    assert!(text.contains("20 random draws per count") && text.contains("most frequent winner"), "{text}");
+    let e = refused(&["recommend", &gaps, "--counts", "2..13"]);
+    assert!(e.contains("--counts `2..13`: 13 is outside 2 to 12"), "{e}");
+    // And its plot.
+    let svg = tmp("original_curve.svg");
+    slhap(&["plot", "relevance", "--recording", &gaps, "--counts", "2..4", "--draws", "10", "--out", svg.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("arm_relative_pose_object_1"));
+}
+
+#[test]
+fn missing_values_cost_little_against_the_same_demonstrations_without_gaps() {
+    // Issue 17 acceptance 2 on the committed file (seed 11, the seed the gap rule was chosen
+    // on): with 3 demonstrations the expected template's wins with gaps beside the same
+    // demonstrations without them, and beside the rule without carrying still objects' poses.
+    let gaps = import_original(false, "gaps_for_draws.mcap");
+    let complete = import_original(true, "complete_for_draws.mcap");
+    let (full, _) = wins_with_three(&complete, "carry");
+    let (carry, _) = wins_with_three(&gaps, "carry");
+    let (plain, _) = wins_with_three(&gaps, "plain");
+    println!("3 demonstrations, entropy: complete {full:.3}, gaps with carry {carry:.3}, gaps plain {plain:.3}");
+    assert!(full >= 0.95, "complete {full}");
+    assert!(carry >= 0.92, "gaps {carry}");
+    assert!(full - carry <= 0.05, "complete {full}, gaps {carry}");
+    assert!(carry > plain, "carrying still poses should help: {carry} vs {plain}");
+}
+
+#[test]
+fn original_format_bad_input_names_the_file_the_demonstration_and_the_field() {
+    let (initial, fin) = original_format(false);
+    let read = |p: &str| -> Vec<serde_json::Value> { serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap() };
+    let write = |name: &str, v: &[serde_json::Value]| -> String {
+        let p = tmp(name);
+        std::fs::write(&p, serde_json::to_string(v).unwrap()).unwrap();
+        p.display().to_string()
+    };
+    let out = tmp("bad_original.mcap").display().to_string();
+    let starts = read(&initial);
+    // A snapshot count mismatch between the two files.
+    let short = write("short_final.json", &read(&fin)[..11]);
+    let e = refused(&["import-snapshots", &initial, &short, "--out", &out]);
+    assert!(e.contains(&format!("{initial} has 12 demonstrations but {short} has 11")), "{e}");
+    // A non-numeric value in a numeric field.
+    let mut v = starts.clone();
+    v[4]["object_1_x"] = serde_json::json!("0.71 m");
+    let bad = write("text_value_initial.json", &v);
+    let e = refused(&["import-snapshots", &bad, &fin, "--out", &out]);
+    assert!(e.contains(&format!("{bad}: demonstration 4, feature `object_1_x` is a string, expected a number or null")), "{e}");
+    // A state label that contradicts its file.
+    let mut v = starts;
+    v[7]["state"] = serde_json::json!("final");
+    let bad = write("final_in_initial.json", &v);
+    let e = refused(&["import-snapshots", &bad, &fin, "--out", &out]);
+    assert!(e.contains(&format!("{bad}: demonstration 7, field `state` is \"final\", expected")), "{e}");
+    assert!(!Path::new(&out).exists(), "nothing is written for refused input");
+}
+
 #[test]
 fn bad_input_is_refused_with_errors_naming_what_is_wrong() {
     let shipped = import_shipped("shipped_bad.mcap");
@@ -181,18 +297,33 @@ fn bad_input_is_refused_with_errors_naming_what_is_wrong() {
     slhap(&["generate-moves", "--experiment", "arm-absolute", "--demos", "1", "--seed", "2", "--out", one.to_str().unwrap()]);
     let e = refused(&["recommend", one.to_str().unwrap()]);
     assert!(e.contains("1 demonstration(s), the recommender needs at least 2"), "{e}");
-    // A feature missing from some snapshots: the shipped knowledge base needs the tool tip,
-    // which these files do not record; a cube template meets the lost marker of demonstration 1.
-    let e = refused(&["recommend", file, "--role", "object_1=cube", "--role", "object_2=cube"]);
-    assert!(
-        e.contains("demonstration 0, end snapshot: value 'gripper_palm_link_ox' is missing or null (needed by feature 'tool_tip_qx')"),
-        "{e}"
+    // Features missing from snapshots rank on what is there: the shipped knowledge base needs
+    // the tool tip, which these files do not record, so every arm template but the joints is
+    // listed as not rankable; the cube's lost marker (demonstration 1's end, from 0) is taken from that
+    // demonstration's start, since the knowledge base's objects are still during a move.
+    let r = json(&slhap(&["recommend", file, "--role", "object_1=cube", "--role", "object_2=cube", "--json"]));
+    let scores = r["ranking"]["scores"].as_array().unwrap();
+    let tool_tip = scores.iter().find(|s| s["template"] == "arm_absolute_pose").unwrap();
+    assert_eq!((tool_tip["rankable"].as_bool(), tool_tip["demonstrations"].as_u64()), (Some(false), Some(0)));
+    assert!(tool_tip["beta"].is_null());
+    assert_eq!(scores[0]["rankable"], true);
+    assert_eq!(r["ranking"]["carried"][0]["frame"], "cube");
+    assert_eq!(
+        (r["ranking"]["carried"][0]["demonstration"].as_u64(), r["ranking"]["carried"][0]["phase"].as_str()),
+        (Some(1), Some("end"))
     );
+    let text = slhap(&["recommend", file, "--role", "object_1=cube", "--role", "object_2=cube"]);
+    assert!(text.contains("not rankable: a feature seen in 0 demonstration(s)"), "{text}");
+    assert!(text.contains("poses of still objects taken from the demonstration's other snapshot: cube in 1 end"), "{text}");
+    // Without carrying, the cube templates are scored on the 2 demonstrations that have it.
     let kb = tmp("kb_with_cube.toml");
     let cube = "[[feature]]\nname = \"base_cube\"\nkind = \"distance\"\nframe = \"base\"\nother = \"object_1\"\nplanar = true\n\n[[template]]\nname = \"near_cube\"\npart = \"base\"\nmetric = \"relative\"\ntype = \"position\"\nfeatures = [\"base_cube\"]\n";
     std::fs::write(&kb, small_kb(cube)).unwrap();
-    let e = refused(&["recommend", file, "--kb", kb.to_str().unwrap(), "--role", "object_1=cube"]);
-    assert!(e.contains("demonstration 1, end snapshot: value 'cube_x' is missing or null (needed by feature 'base_cube')"), "{e}");
+    let r = json(&slhap(&["recommend", file, "--kb", kb.to_str().unwrap(), "--role", "object_1=cube", "--json"]));
+    let near = r["ranking"]["scores"].as_array().unwrap().iter().find(|s| s["template"] == "near_cube").unwrap().clone();
+    assert_eq!((near["demonstrations"].as_u64(), near["rankable"].as_bool()), (Some(2), Some(true)));
+    let e = refused(&["recommend", file, "--gap-rule", "guess"]);
+    assert!(e.contains("--gap-rule `guess`: expected carry, correct or plain"), "{e}");
     // A knowledge base whose template names an unknown feature: the file, the template and the feature.
     let bad = tmp("kb_unknown_feature.toml");
     std::fs::write(&bad, small_kb(&cube.replace("features = [\"base_cube\"]", "features = [\"base_cube\", \"base_colour\"]"))).unwrap();

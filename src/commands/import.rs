@@ -48,9 +48,13 @@ pub fn run(a: ImportArgs) -> anyhow::Result<()> {
         // Per feature: how many snapshots lack it, and where.
         let mut by_feature: std::collections::BTreeMap<&str, Vec<String>> = std::collections::BTreeMap::new();
         for m in &report.missing {
-            by_feature.entry(m.feature.as_str()).or_default().push(format!("{} {:?}", m.demo + 1, m.phase).to_lowercase());
+            by_feature.entry(m.feature.as_str()).or_default().push(format!("{} {:?}", m.demo, m.phase).to_lowercase());
         }
-        println!("{} missing values in {} features (kept as missing in the snapshots):", report.missing.len(), by_feature.len());
+        println!(
+            "{} missing values in {} features (kept as missing in the snapshots; demonstrations numbered from 0, their place in the lists):",
+            report.missing.len(),
+            by_feature.len()
+        );
         for (feature, at) in &by_feature {
             let shown: Vec<&str> = at.iter().take(6).map(String::as_str).collect();
             let more = if at.len() > 6 { format!(", and {} more", at.len() - 6) } else { String::new() };

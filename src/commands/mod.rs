@@ -10,6 +10,7 @@ pub mod inspect;
 pub mod pipeline;
 pub mod plot;
 pub mod recommend;
+pub mod recommend_draws;
 pub mod render;
 pub mod report;
 pub mod scene;

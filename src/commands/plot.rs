@@ -62,13 +62,25 @@ pub enum PlotCommand {
     /// The relevance recommender's nDCG@1/@3 bars per experiment and
     /// demonstration count (Figs. 22–23 of seed 002), from fresh move
     /// demonstrations; with --grid, the selected-template grid (Figs. 16–21).
+    /// With --recording, the curve of `recommend FILE --counts --draws`
+    /// instead: how often each template wins per demonstration count.
     Relevance {
-        /// Output SVG file of the nDCG bars.
+        /// Output SVG file of the nDCG bars (or of the recording's curve).
         #[arg(long)]
         out: PathBuf,
         /// Output SVG file of the grid.
-        #[arg(long)]
+        #[arg(long, conflicts_with = "recording")]
         grid: Option<PathBuf>,
+        /// A move recording (from `generate-moves` or `import-snapshots`) to draw the win curve of.
+        #[arg(long)]
+        recording: Option<PathBuf>,
+        /// With --recording: the demonstration counts (default 2..12, up to the file's).
+        #[arg(long, requires = "recording")]
+        counts: Option<String>,
+        /// With --recording: the experiment whose labels name the expected template
+        /// (default: the file's metadata).
+        #[arg(long, requires = "recording")]
+        experiment: Option<String>,
         #[command(flatten)]
         experiments: crate::args::ExperimentArgs,
     },
@@ -156,7 +168,22 @@ pub fn run(cmd: PlotCommand) -> anyhow::Result<()> {
             println!("wrote {}", out.display());
             Ok(())
         }
-        PlotCommand::Relevance { out, grid, experiments } => relevance(&out, grid.as_deref(), &experiments),
+        PlotCommand::Relevance { out, recording: Some(file), counts, experiment, experiments, .. } => {
+            let (kb, labels) = crate::args::load_kb_and_labels(None, None)?;
+            let input = crate::commands::recommend::FileInput::load(&kb, &file, None, &[], experiment.as_deref())?;
+            let pool = input.demos.len();
+            let counts =
+                crate::commands::recommend_draws::parse_counts(counts.as_deref().unwrap_or(&format!("2..{}", pool.min(12))), pool)?;
+            let spec = experiments.spec()?;
+            let config = slhap_learning::relevance::RelevanceConfig::default();
+            let draws =
+                crate::commands::recommend_draws::file_draws(&kb, input.labels(&labels)?, &input, &config, counts, spec.draws, spec.seed)?;
+            print!("{}", crate::commands::recommend_draws::draws_text(&kb, &draws));
+            crate::plots::relevance::file_curve(&draws, &kb, &out)?;
+            println!("wrote {}", out.display());
+            Ok(())
+        }
+        PlotCommand::Relevance { out, grid, experiments, .. } => relevance(&out, grid.as_deref(), &experiments),
         PlotCommand::Noise { kind, levels, users, seed, out } => {
             use slhap_sim::demonstration::NoiseKind;
             let kinds: Vec<NoiseKind> = match kind.as_str() {

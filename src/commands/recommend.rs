@@ -5,6 +5,7 @@
 
 use crate::UsageError;
 use crate::args::{ExperimentArgs, config_of, load_kb_and_labels, parse_measure};
+use crate::commands::recommend_draws::{draws_text, file_draws, parse_counts};
 use crate::text::relevance::template_number;
 use anyhow::Context;
 use clap::Args;
@@ -12,11 +13,11 @@ use serde::Serialize;
 use slhap_execute::experiments::{ExperimentOutcome, ExperimentsSpec, arena, arena_roles, move_demonstrations, run_experiments};
 use slhap_execute::moves::{ExecutionReport, execute_experiment};
 use slhap_learning::relevance::{
-    ExperimentLabels, FrameRoles, KnowledgeBase, LabelSet, Measure, Ranking, RelevanceConfig, RelevanceError, recommend,
+    Demonstration, ExperimentLabels, FrameRoles, KnowledgeBase, LabelSet, Measure, Ranking, RelevanceConfig, RelevanceError, recommend,
 };
 use slhap_sim::demonstration::{self as sim_demo, MoveExperiment, NoiseParams};
 use std::collections::BTreeMap;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Arguments of `slhap recommend`.
 #[derive(Args)]
@@ -30,6 +31,10 @@ pub struct RecommendArgs {
     /// Use only the file's first N demonstrations (at least 2).
     #[arg(long, conflicts_with = "experiments")]
     demos: Option<usize>,
+    /// Rank --draws random subsets of the file's demonstrations per count, e.g. `2..12`,
+    /// `3` or `2,3,6`, and report how often each template wins (seeded by --seed).
+    #[arg(long, value_name = "COUNTS", conflicts_with = "experiments")]
+    counts: Option<String>,
     /// Map a knowledge-base role to a recorded frame, e.g. `object_1=cube`
     /// (default: the file's metadata, then the knowledge base's defaults).
     #[arg(long = "role", value_name = "ROLE=FRAME", conflicts_with = "experiments")]
@@ -64,6 +69,12 @@ pub struct RecommendArgs {
     /// The original code's choices (plain 9-bin grid, mean-difference change test, no part gate, α → 0).
     #[arg(long)]
     original: bool,
+    /// What to do with missing values: `carry` (default: an object's pose lost in one snapshot
+    /// is taken from the demonstration's other one, then each feature is scored on the
+    /// demonstrations that have it with the gap correction), `correct` (no carrying) or
+    /// `plain` (neither: the plug-in entropy of whatever is there).
+    #[arg(long, default_value = "carry", value_name = "RULE")]
+    gap_rule: String,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -114,10 +125,84 @@ pub struct FileRecommendation {
     pub ndcg_at_3: Option<f64>,
 }
 
+/// A move recording's demonstrations, ready to rank.
+pub struct FileInput {
+    /// The file, as given.
+    pub source: String,
+    /// Its start/end snapshot pairs (the first `--demos` of them).
+    pub demos: Vec<Demonstration>,
+    /// Frame roles: metadata, frames named like roles, then `--role`.
+    pub roles: FrameRoles,
+    /// The experiment whose labels apply (`--experiment`, else the file's metadata).
+    pub experiment: Option<String>,
+    /// Frames the file records, for error messages.
+    frames: Vec<String>,
+}
+
+impl FileInput {
+    /// Reads `file` (recovering a damaged one, with a warning), keeps its first `limit` demonstrations.
+    pub fn load(kb: &KnowledgeBase, file: &Path, limit: Option<usize>, roles: &[String], experiment: Option<&str>) -> anyhow::Result<Self> {
+        let (rec, note) = crate::args::load_recording(file)?;
+        if let Some(n) = note {
+            eprintln!("warning: {n}");
+        }
+        let source = file.display().to_string();
+        let demo = &rec.demonstration;
+        let mut demos = move_demonstrations(demo, &source).map_err(|e| UsageError(e.to_string()))?;
+        if demos.len() < 2 {
+            return Err(UsageError(format!("{source}: {} demonstration(s), the recommender needs at least 2", demos.len())).into());
+        }
+        if let Some(n) = limit {
+            if n < 2 || n > demos.len() {
+                return Err(UsageError(format!("--demos {n}: expected 2 to {} (the demonstrations in {source})", demos.len())).into());
+            }
+            demos.truncate(n);
+        }
+        Ok(Self {
+            roles: roles_of(kb, demo, roles)?,
+            experiment: experiment.map(str::to_string).or_else(|| demo.meta.extra.get("experiment").cloned()),
+            frames: recorded_frames(demo).into_iter().map(str::to_string).collect(),
+            demos,
+            source,
+        })
+    }
+
+    /// A relevance error as a usage error naming the file; an unmapped role says how to name it.
+    pub fn usage_error(&self, e: RelevanceError) -> UsageError {
+        match &e {
+            // The usual case of an imported file, whose metadata names no roles: say how to name them.
+            RelevanceError::UnmappedRole { role, .. } => UsageError(format!(
+                "{}: {e}; name it with --role {role}=FRAME (the file's frames: {})",
+                self.source,
+                self.frames.join(", ")
+            )),
+            _ => UsageError(format!("{}: {e}", self.source)),
+        }
+    }
+
+    /// The labels of the file's experiment, if it names one; an unknown name is an error.
+    pub fn labels<'a>(&self, labels: &'a LabelSet) -> Result<Option<&'a ExperimentLabels>, UsageError> {
+        let Some(name) = &self.experiment else { return Ok(None) };
+        labels.experiment(name).map(Some).ok_or_else(|| {
+            let known: Vec<&str> = labels.experiments.iter().map(|e| e.name.as_str()).collect();
+            UsageError(format!("--experiment `{name}`: no labels for it (labelled: {})", known.join(", ")))
+        })
+    }
+}
+
 /// Runs `slhap recommend`.
 pub fn run(a: RecommendArgs) -> anyhow::Result<()> {
     let (kb, labels) = load_kb_and_labels(a.kb.as_deref(), a.labels.as_deref())?;
-    let config = config_of(a.original, a.alpha)?;
+    let mut config = config_of(a.original, a.alpha)?;
+    let kb = match a.gap_rule.as_str() {
+        "carry" => kb,
+        "correct" => kb.without_still_roles(),
+        "plain" => {
+            config.gap_correction = false;
+            kb.without_still_roles()
+        }
+        other => return Err(UsageError(format!("--gap-rule `{other}`: expected carry, correct or plain")).into()),
+    };
     if a.experiments {
         return run_experiments_command(&a, &kb, &labels, &config);
     }
@@ -127,48 +212,29 @@ pub fn run(a: RecommendArgs) -> anyhow::Result<()> {
     // clap requires FILE unless --experiments is given.
     let file = a.file.as_ref().ok_or_else(|| UsageError("FILE: expected a move recording".into()))?;
     let measure = parse_measure(&a.measure)?;
-    let (rec, note) = crate::args::load_recording(file)?;
-    if let Some(n) = note {
-        eprintln!("warning: {n}");
-    }
-    let source = file.display().to_string();
-    let demo = &rec.demonstration;
-    let mut demos = move_demonstrations(demo, &source).map_err(|e| UsageError(e.to_string()))?;
-    if demos.len() < 2 {
-        return Err(UsageError(format!("{source}: {} demonstration(s), the recommender needs at least 2", demos.len())).into());
-    }
-    if let Some(n) = a.demos {
-        if n < 2 || n > demos.len() {
-            return Err(UsageError(format!("--demos {n}: expected 2 to {} (the demonstrations in {source})", demos.len())).into());
+    let input = FileInput::load(&kb, file, a.demos, &a.roles, a.experiment.as_deref())?;
+    let lab = input.labels(&labels)?;
+    if let Some(counts) = &a.counts {
+        let counts = parse_counts(counts, input.demos.len())?;
+        let spec = a.spec.spec()?;
+        let draws = file_draws(&kb, lab, &input, &config, counts, spec.draws, spec.seed)?;
+        if a.json {
+            println!("{}", serde_json::to_string_pretty(&draws)?);
+        } else {
+            print!("{}", draws_text(&kb, &draws));
         }
-        demos.truncate(n);
+        return Ok(());
     }
-    let roles = roles_of(&kb, demo, &a.roles)?;
-    let ranking = recommend(&kb, &roles, &demos, &config, measure).map_err(|e| match &e {
-        // The usual case of an imported file, whose metadata names no roles: say how to name them.
-        RelevanceError::UnmappedRole { role, .. } => {
-            let frames: Vec<&str> = recorded_frames(demo).into_iter().collect();
-            UsageError(format!("{source}: {e}; name it with --role {role}=FRAME (the file's frames: {})", frames.join(", ")))
-        }
-        _ => UsageError(format!("{source}: {e}")),
-    })?;
-    let experiment = a.experiment.clone().or_else(|| demo.meta.extra.get("experiment").cloned());
-    let lab: Option<&ExperimentLabels> = match &experiment {
-        Some(name) => Some(labels.experiment(name).ok_or_else(|| {
-            let known: Vec<&str> = labels.experiments.iter().map(|e| e.name.as_str()).collect();
-            UsageError(format!("--experiment `{name}`: no labels for it (labelled: {})", known.join(", ")))
-        })?),
-        None => None,
-    };
+    let ranking = recommend(&kb, &input.roles, &input.demos, &config, measure).map_err(|e| input.usage_error(e))?;
     let out = FileRecommendation {
-        file: source,
-        demonstrations: demos.len(),
-        roles: roles.0.clone(),
-        experiment: experiment.clone(),
+        demonstrations: input.demos.len(),
+        roles: input.roles.0.clone(),
+        experiment: input.experiment.clone(),
         expected: lab.map(|l| l.expected.clone()),
         ndcg_at_1: lab.map(|l| l.ndcg(&ranking, 1)).transpose()?,
         ndcg_at_3: lab.map(|l| l.ndcg(&ranking, 3)).transpose()?,
         ranking,
+        file: input.source,
     };
     if a.json {
         println!("{}", serde_json::to_string_pretty(&out)?);
@@ -190,6 +256,11 @@ fn print_ranking(kb: &KnowledgeBase, r: &FileRecommendation, lab: Option<&Experi
         let roles: Vec<String> = r.roles.iter().map(|(k, v)| format!("{k} = {v}")).collect();
         println!("roles: {}", roles.join(", "));
     }
+    if !r.ranking.carried.is_empty() {
+        // Demonstrations are numbered from 0, as in errors and in `import-snapshots`.
+        let at: Vec<String> = r.ranking.carried.iter().map(|c| format!("{} in {} {}", c.frame, c.demonstration, c.phase)).collect();
+        println!("poses of still objects taken from the demonstration's other snapshot: {}", at.join(", "));
+    }
     println!();
     println!(
         "{:>4}  {:<4} {:<37} {:<5} {:<9} {:<12} {:>2} {:>8} {:>8}  notes",
@@ -206,20 +277,26 @@ fn print_ranking(kb: &KnowledgeBase, r: &FileRecommendation, lab: Option<&Experi
         if !s.part_moved {
             notes.push(format!("{} did not move", s.part));
         }
+        if !s.rankable {
+            notes.push(format!("not rankable: a feature seen in {} demonstration(s)", s.demonstrations));
+        } else if s.demonstrations < r.demonstrations {
+            notes.push(format!("scored on {} of {} demonstrations", s.demonstrations, r.demonstrations));
+        }
         if let Some(g) = lab.and_then(|l| l.label(&s.template)) {
             notes.push(format!("label {g}"));
         }
+        let num = |v: f64| if v.is_finite() { format!("{v:>8.3}") } else { format!("{:>8}", "—") };
         println!(
-            "{:>4}  T{:<3} {:<37} {:<5} {:<9} {:<12} {:>2} {:>8.3} {:>8.3}  {}",
-            i + 1,
+            "{:>4}  T{:<3} {:<37} {:<5} {:<9} {:<12} {:>2} {} {}  {}",
+            if s.rankable { (i + 1).to_string() } else { "-".to_string() },
             template_number(kb, &s.template),
             s.template,
             s.part,
             s.metric.to_string(),
             s.template_type.to_string(),
             s.features,
-            s.cost,
-            s.beta,
+            num(s.cost),
+            num(s.beta),
             notes.join(", ")
         );
     }

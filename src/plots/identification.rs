@@ -51,12 +51,7 @@ pub fn radar(rows: &[VariantRow], out: &Path) -> anyhow::Result<()> {
             .label(format!("{} ({:.0}% viable)", r.method.name(), 100.0 * r.all.viable_fraction()))
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.9))
-        .border_style(BLACK)
-        .draw()?;
+    crate::plots::legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present()?;
     Ok(())
 }
@@ -102,12 +97,7 @@ pub fn noise_curve(points: &[NoisePoint], out: &Path) -> anyhow::Result<()> {
         chart.draw_secondary_series(e.iter().map(|p| Circle::new(*p, 4, COLORS[5].filled())))?;
         chart.draw_secondary_series(DashedLineSeries::new(be, 6, 4, COLORS[5].stroke_width(1)))?;
         chart.draw_series(std::iter::once(PathElement::new(vec![(0.0, 0.85), (x_max, 0.85)], BLACK.mix(0.3))))?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        crate::plots::legend(&mut chart, SeriesLabelPosition::LowerLeft)?;
     }
     root.present()?;
     Ok(())

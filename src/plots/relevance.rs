@@ -179,3 +179,67 @@ pub fn draw_experiment_plots(
     }
     Ok(outcomes)
 }
+
+/// The curve of `recommend FILE --counts --draws`: per measure (one panel each), the fraction of
+/// draws each template won against the demonstration count, for every template that was the
+/// most frequent winner at some count (the expected one, if known, drawn thick and named so).
+pub fn file_curve(d: &crate::commands::recommend_draws::FileDraws, kb: &KnowledgeBase, out: &Path) -> anyhow::Result<()> {
+    let mut counts: Vec<usize> = d.rows.iter().map(|r| r.demonstrations).collect();
+    counts.dedup();
+    let (lo, hi) = (counts.first().copied().unwrap_or(2) as f64, counts.last().copied().unwrap_or(2) as f64);
+    let root = SVGBackend::new(out, (900, 820)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let title = match &d.expected {
+        Some(x) => format!("{}: wins over {} draws per count (expected T{} {x})", d.file, d.draws, template_number(kb, x)),
+        None => format!("{}: wins over {} draws per count", d.file, d.draws),
+    };
+    let root = root.titled(&title, ("sans-serif", 16))?;
+    // One colour per template across both panels.
+    let mut palette: Vec<&str> = d.expected.iter().map(String::as_str).collect();
+    for w in d.rows.iter().filter_map(|r| r.winners.first()) {
+        if !palette.contains(&w.template.as_str()) {
+            palette.push(&w.template);
+        }
+    }
+    for (area, m) in root.split_evenly((2, 1)).iter().zip(Measure::ALL) {
+        let rows: Vec<_> = d.rows.iter().filter(|r| r.measure == m).collect();
+        let mut templates: Vec<&str> = d.expected.iter().map(String::as_str).collect();
+        templates.extend(rows.iter().filter_map(|r| r.winners.first()).map(|w| w.template.as_str()));
+        let mut seen = BTreeSet::new();
+        templates.retain(|t| seen.insert(*t));
+        let mut chart = ChartBuilder::on(area)
+            .caption(format!("{m}"), ("sans-serif", 15))
+            .margin(12)
+            .x_label_area_size(35)
+            .y_label_area_size(50)
+            .build_cartesian_2d((lo - 0.2)..(hi + 0.2), 0.0..1.05)?;
+        chart
+            .configure_mesh()
+            .x_desc("demonstrations per draw")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .y_desc("fraction of draws won")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
+        for t in &templates {
+            let points: Vec<(f64, f64)> = rows
+                .iter()
+                .map(|r| {
+                    let won = r.winners.iter().find(|w| w.template == *t).map_or(0, |w| w.draws);
+                    (r.demonstrations as f64, won as f64 / d.draws as f64)
+                })
+                .collect();
+            let expected = d.expected.as_deref() == Some(*t);
+            let color = Palette99::pick(palette.iter().position(|p| p == t).unwrap_or(0)).to_rgba();
+            let width = if expected { 3 } else { 1 };
+            let label = format!("T{} {t}{}", template_number(kb, t), if expected { " (expected)" } else { "" });
+            chart
+                .draw_series(LineSeries::new(points.clone(), color.stroke_width(width)))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(width)));
+            chart.draw_series(points.iter().map(|p| Circle::new(*p, 3, color.filled())))?;
+        }
+        crate::plots::legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    }
+    root.present()?;
+    Ok(())
+}

@@ -53,11 +53,7 @@ pub fn draw(r: &StudyResult, out: &Path) -> anyhow::Result<()> {
         c.draw_series(LineSeries::new(line, BLACK.stroke_width(2)))?
             .label(format!("slope {:+.2}, p = {:.1e}", reg.slope, reg.p))
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
-        c.configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        crate::plots::legend(&mut c, SeriesLabelPosition::UpperRight)?;
     }
     root.present()?;
     Ok(())

@@ -34,7 +34,7 @@ pub fn draw(learned: &LearnedTsr, trajectory: &[Isometry3<f64>], title: &str, ou
     c.draw_series(LineSeries::new(s.staircase.iter().enumerate().map(|(i, r)| (i as f64, *r)), RED.stroke_width(3)))?
         .label("staircase (segments)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
-    c.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.9)).border_style(BLACK).draw()?;
+    crate::plots::legend(&mut c, SeriesLabelPosition::LowerRight)?;
 
     // Side view: x (radial) against z (axis) of the reference frame, in mm.
     let xs: Vec<(f64, f64)> = trajectory.iter().map(|p| (p.translation.x * 1e3, p.translation.z * 1e3)).collect();
@@ -79,7 +79,7 @@ pub fn draw(learned: &LearnedTsr, trajectory: &[Isometry3<f64>], title: &str, ou
     c.draw_series(LineSeries::new(xs, GREEN.stroke_width(2)))?
         .label("demonstrated path (object origin)")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], GREEN.stroke_width(2)));
-    c.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.9)).border_style(BLACK).draw()?;
+    crate::plots::legend(&mut c, SeriesLabelPosition::UpperRight)?;
     root.present()?;
     Ok(())
 }

@@ -18,10 +18,13 @@
 //!   not unchanged.
 //! - Missing values (a marker the tracker lost, joints not published at that moment): a
 //!   demonstration enters a feature's column only where the feature can be computed at both
-//!   its start and its end; `present` lists which ones. The hemisphere reference of a frame is
+//!   its start and its end; `present` lists which ones. First, though, the pose of a `still`
+//!   role's frame (an object, which a move never moves) missing from one snapshot of a
+//!   demonstration is taken from its other snapshot (`carried` lists each one). The hemisphere reference of a frame is
 //!   the end quaternion of the first demonstration that has it. Every other bad value (NaN, a
 //!   non-unit quaternion) is still an error naming the snapshot.
 
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 
 use nalgebra::{UnitQuaternion, Vector3};
@@ -217,6 +220,57 @@ impl FeatureEvaluator {
     }
 }
 
+/// A still frame's pose one snapshot of a demonstration lacked, taken from its other snapshot.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct CarriedPose {
+    /// Index of the demonstration, in the order given.
+    pub demonstration: usize,
+    /// The snapshot that lacked the pose.
+    pub phase: Phase,
+    /// The frame.
+    pub frame: String,
+}
+
+/// The seven snapshot keys of a frame's pose.
+fn pose_keys(frame: &str) -> [String; 7] {
+    ["x", "y", "z", "ox", "oy", "oz", "ow"].map(|s| format!("{frame}_{s}"))
+}
+
+/// The demonstrations with every still frame's pose filled in from the other snapshot where one
+/// snapshot lacks some of its values and the other has all seven; unchanged ones are borrowed.
+fn carry_still_poses<'a>(
+    kb: &KnowledgeBase,
+    roles: &FrameRoles,
+    demos: &[&'a Demonstration],
+) -> (Vec<Cow<'a, Demonstration>>, Vec<CarriedPose>) {
+    // A still role without a frame is left alone; its features report it.
+    let frames: Vec<String> = kb.roles.iter().filter(|r| r.still).filter_map(|r| kb.resolve_role(&r.name, roles, "").ok()).collect();
+    let mut carried = Vec::new();
+    let out = demos
+        .iter()
+        .enumerate()
+        .map(|(index, &d)| {
+            let mut demo = Cow::Borrowed(d);
+            for frame in &frames {
+                let keys = pose_keys(frame);
+                let whole = |s: &Snapshot| keys.iter().all(|k| s.get(k).is_some_and(f64::is_finite));
+                let (has_start, has_end) = (whole(&d.start), whole(&d.end));
+                if has_start == has_end {
+                    continue;
+                }
+                let m = demo.to_mut();
+                let (from, to, phase) = if has_start { (&m.start, &mut m.end, Phase::End) } else { (&m.end, &mut m.start, Phase::Start) };
+                for k in &keys {
+                    to.0.insert(k.clone(), from.0.get(k).copied().flatten());
+                }
+                carried.push(CarriedPose { demonstration: index, phase, frame: frame.clone() });
+            }
+            demo
+        })
+        .collect();
+    (out, carried)
+}
+
 /// The features of a knowledge base evaluated on a set of demonstrations.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FeatureTable {
@@ -226,6 +280,9 @@ pub struct FeatureTable {
     pub orientation_reference: BTreeMap<String, [f64; 4]>,
     /// Number of demonstrations.
     pub demonstrations: usize,
+    /// Still frames' poses taken from the demonstration's other snapshot.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub carried: Vec<CarriedPose>,
 }
 
 impl FeatureTable {
@@ -242,6 +299,7 @@ impl FeatureTable {
         }
         let names = kb.used_features();
         let mut eval = FeatureEvaluator::new(kb, roles, &names)?;
+        let (demos, carried) = carry_still_poses(kb, roles, demos);
         let readers: Vec<(SnapshotReader<'_>, SnapshotReader<'_>)> = demos
             .iter()
             .enumerate()
@@ -298,7 +356,7 @@ impl FeatureTable {
                 present,
             });
         }
-        Ok(Self { columns, orientation_reference: eval.reference(), demonstrations: demos.len() })
+        Ok(Self { columns, orientation_reference: eval.reference(), demonstrations: demos.len(), carried })
     }
 
     /// The column of feature `name`.

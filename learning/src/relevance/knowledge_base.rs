@@ -19,6 +19,10 @@
 //! `frame`, `other` and `in_frame` name roles. `resolution` (optional, in the feature's unit) is
 //! the smallest change that counts as a change; defaults: 0.01 m for lengths, 0.05 rad for
 //! angles and `value` features (joint angles), 0.02 for quaternion components.
+//!
+//! A role may be `still = true`: the primitive never moves that frame (the objects of a
+//! *move*), so a pose the tracker lost in one snapshot of a demonstration is taken from the
+//! demonstration's other snapshot (`features`).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::fmt;
@@ -186,6 +190,9 @@ pub struct RoleDef {
     pub name: String,
     /// Frame used when the experiment does not map the role.
     pub default: Option<String>,
+    /// The primitive does not move this frame (an object the robot moves relative to): a pose
+    /// missing from one snapshot of a demonstration is taken from its other snapshot.
+    pub still: bool,
     /// Free text.
     pub description: String,
 }
@@ -300,6 +307,8 @@ struct FileRole {
     name: String,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     default: Option<String>,
+    #[serde(default)]
+    still: bool,
     #[serde(default)]
     description: String,
 }
@@ -454,7 +463,11 @@ impl KnowledgeBase {
     pub fn from_toml_str(text: &str) -> Result<Self> {
         let file: FileKb = toml::from_str(text).map_err(|e| RelevanceError::KnowledgeBaseSyntax(e.to_string()))?;
         let features = file.features.into_iter().map(FileFeature::into_def).collect::<Result<Vec<_>>>()?;
-        let roles = file.roles.into_iter().map(|r| RoleDef { name: r.name, default: r.default, description: r.description }).collect();
+        let roles = file
+            .roles
+            .into_iter()
+            .map(|r| RoleDef { name: r.name, default: r.default, still: r.still, description: r.description })
+            .collect();
         let parts = file.parts.into_iter().map(|p| PartDef { name: p.name, moved_if: p.moved_if, description: p.description }).collect();
         Self::new(roles, features, parts, file.templates)
     }
@@ -549,7 +562,7 @@ impl KnowledgeBase {
             roles: self
                 .roles
                 .iter()
-                .map(|r| FileRole { name: r.name.clone(), default: r.default.clone(), description: r.description.clone() })
+                .map(|r| FileRole { name: r.name.clone(), default: r.default.clone(), still: r.still, description: r.description.clone() })
                 .collect(),
             features: self.features.iter().map(FileFeature::from_def).collect(),
             parts: self
@@ -604,6 +617,14 @@ impl KnowledgeBase {
             .find(|r| r.name == role)
             .and_then(|r| r.default.clone())
             .ok_or_else(|| RelevanceError::UnmappedRole { role: role.to_string(), feature: feature.to_string() })
+    }
+
+    /// This knowledge base with no `still` roles (no pose is carried between snapshots).
+    pub fn without_still_roles(mut self) -> Self {
+        for r in &mut self.roles {
+            r.still = false;
+        }
+        self
     }
 
     /// Names of the features used by some template or part, in `features` order.

@@ -40,7 +40,7 @@ mod synthetic;
 pub use config::{ChangeTest, Measure, RelevanceConfig};
 pub use error::{RelevanceError, Result};
 pub use evaluation::{EvaluationRow, EvaluationSpec, WinnerCount, WinnerRow, draw_winners, evaluate};
-pub use features::{FeatureColumn, FeatureTable};
+pub use features::{CarriedPose, FeatureColumn, FeatureTable};
 pub use goal::{FeatureTarget, FrameGoal, Goal, GoalCheck, TargetCheck, predict_goal};
 pub use knowledge_base::{FeatureDef, FeatureKind, KnowledgeBase, Metric, Template, TemplateType};
 pub use labels::{ExperimentLabels, LabelSet};

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::relevance::config::{Measure, RelevanceConfig};
 use crate::relevance::error::{RelevanceError, Result};
-use crate::relevance::features::FeatureTable;
+use crate::relevance::features::{CarriedPose, FeatureTable};
 use crate::relevance::knowledge_base::{KnowledgeBase, Metric, TemplateType};
 use crate::relevance::roles::FrameRoles;
 use crate::relevance::snapshot::Demonstration;
@@ -41,6 +41,8 @@ pub struct Assessment {
     pub parts: Vec<PartMotion>,
     /// Number of demonstrations assessed.
     pub demonstrations: usize,
+    /// Still frames' poses taken from the demonstration's other snapshot (`features`).
+    pub carried: Vec<CarriedPose>,
 }
 
 impl Assessment {
@@ -57,7 +59,7 @@ impl Assessment {
                     || p.moved_if.iter().any(|f| features.iter().find(|r| &r.feature == f).is_some_and(|r| r.changed)),
             })
             .collect();
-        Ok(Self { features, parts, demonstrations: table.demonstrations })
+        Ok(Self { features, parts, demonstrations: table.demonstrations, carried: table.carried.clone() })
     }
 
     /// The result for feature `name`.
@@ -112,6 +114,9 @@ pub struct Ranking {
     pub alpha: f64,
     /// Scores, best (lowest β) first.
     pub scores: Vec<TemplateScore>,
+    /// Still frames' poses taken from the demonstration's other snapshot.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub carried: Vec<CarriedPose>,
 }
 
 impl Ranking {
@@ -181,7 +186,7 @@ pub fn rank(kb: &KnowledgeBase, assessment: &Assessment, config: &RelevanceConfi
         let by_size = if a.rankable { b.features.cmp(&a.features) } else { std::cmp::Ordering::Equal };
         b.rankable.cmp(&a.rankable).then(a.beta.total_cmp(&b.beta)).then(by_size).then(oa.cmp(ob))
     });
-    Ok(Ranking { measure, alpha: config.alpha, scores: scored.into_iter().map(|(_, s)| s).collect() })
+    Ok(Ranking { measure, alpha: config.alpha, scores: scored.into_iter().map(|(_, s)| s).collect(), carried: assessment.carried.clone() })
 }
 
 /// Features, three stages and ranking in one call: the templates of `kb` ranked for `demos`.
@@ -270,6 +275,7 @@ features = ["g"]
                 .collect(),
             orientation_reference: Default::default(),
             demonstrations: cols[0].1.len(),
+            carried: Vec::new(),
         }
     }
 
