@@ -253,13 +253,20 @@ fn carry_still_poses<'a>(
             let mut demo = Cow::Borrowed(d);
             for frame in &frames {
                 let keys = pose_keys(frame);
+                // Only a missing or null value is filled, and only from a whole, finite pose: a NaN
+                // stays where it is and is reported as the bad value it is.
+                let lacks = |s: &Snapshot| keys.iter().any(|k| s.get(k).is_none());
                 let whole = |s: &Snapshot| keys.iter().all(|k| s.get(k).is_some_and(f64::is_finite));
-                let (has_start, has_end) = (whole(&d.start), whole(&d.end));
-                if has_start == has_end {
-                    continue;
-                }
+                let phase = match (lacks(&d.start), lacks(&d.end)) {
+                    (true, false) if whole(&d.end) => Phase::Start,
+                    (false, true) if whole(&d.start) => Phase::End,
+                    _ => continue,
+                };
                 let m = demo.to_mut();
-                let (from, to, phase) = if has_start { (&m.start, &mut m.end, Phase::End) } else { (&m.end, &mut m.start, Phase::Start) };
+                let (from, to) = match phase {
+                    Phase::Start => (&m.end, &mut m.start),
+                    Phase::End => (&m.start, &mut m.end),
+                };
                 for k in &keys {
                     to.0.insert(k.clone(), from.0.get(k).copied().flatten());
                 }
@@ -450,12 +457,21 @@ mod tests {
             demo(([1.0, 1.0, 0.1], 0.0), ([1.0, 2.0, 0.1], 0.0), [1.0, 2.0, 0.5]),
             demo(([2.0, 1.0, 0.1], 0.0), ([1.0, 2.0, 0.1], 0.0), [3.0, 2.0, 0.5]),
         ];
+        // The box (object_1, a still role) lost at demonstration 1's end is taken from its start;
+        // lost in both of demonstration 2's snapshots, that demonstration is left out.
         demos[1].end.0.insert("box_x".into(), None);
+        demos[2].start.0.remove("box_y");
+        demos[2].end.0.remove("box_y");
         demos[2].start.0.remove("arm_joint_2");
         let t = FeatureTable::compute(&kb, &roles, &demos).unwrap();
         let col = |n: &str| t.column(n).unwrap();
-        assert_eq!(col("tool_tip_object_1_distance").present, vec![0, 2]);
+        assert_eq!(t.carried, vec![CarriedPose { demonstration: 1, phase: Phase::End, frame: "box".into() }]);
+        assert_eq!(col("tool_tip_object_1_distance").present, vec![0, 1]);
         assert_eq!(col("tool_tip_object_1_distance").end.len(), 2);
+        // Without the still role, demonstration 1 is left out too.
+        let plain = FeatureTable::compute(&kb.clone().without_still_roles(), &roles, &demos).unwrap();
+        assert!(plain.carried.is_empty());
+        assert_eq!(plain.column("tool_tip_object_1_distance").unwrap().present, vec![0]);
         assert_eq!(col("arm_joint_2").present, vec![0, 1]);
         assert_eq!(col("arm_joint_1").present, vec![0, 1, 2]);
         assert_eq!(col("base_x").end, vec![1.0, 1.0, 1.0]);
@@ -465,9 +481,9 @@ mod tests {
         assert_eq!(t.orientation_reference.get("base_link"), Some(&[0.0, 0.0, 0.0, 1.0]));
         assert_eq!(t.column("base_qz").unwrap().present, vec![1, 2]);
         // Any other bad value is still an error naming the snapshot and the feature.
-        demos[2].end.set("box_y", f64::NAN);
+        demos[0].end.set("box_y", f64::NAN);
         let e = FeatureTable::compute(&kb, &roles, &demos).unwrap_err();
-        assert!(e.to_string().starts_with("demonstration 2, end snapshot: value 'box_y' is NaN, expected a finite number"), "{e}");
+        assert!(e.to_string().starts_with("demonstration 0, end snapshot: value 'box_y' is NaN, expected a finite number"), "{e}");
     }
 
     #[test]
