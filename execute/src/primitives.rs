@@ -492,8 +492,9 @@ impl Execution {
                 let (holds, detail) = if inserting {
                     (on.holds, on.detail)
                 } else {
-                    let held = self.world.held(object)?;
-                    (!on.holds && held.holds, format!("{word}: {}; {}", on.detail, held.detail))
+                    // Removed means held and clear of the stud tips, as the demonstrator is judged.
+                    let off = self.world.removed_from(object, reference)?;
+                    (!on.holds && off.holds, format!("{word}: {}; {}", on.detail, off.detail))
                 };
                 let end = end.unwrap_or(l.goal);
                 Ok(Outcome { holds, predicate: predicate_name(call), detail, errors: Some(errors(&now, &end)) })
@@ -640,9 +641,9 @@ pub fn predicate_name(call: &PrimitiveCall) -> String {
         Primitive::PickUpNut | Primitive::PickUpTire => format!("held({t}) and lifted 3 cm"),
         Primitive::PutDownNut | Primitive::PutDownTire => format!("resting_on({t}, {r})"),
         Primitive::Screw => format!("nut_seated({t}, {r})"),
-        Primitive::Unscrew => format!("not nut_seated({t}, {r}) and held({t})"),
+        Primitive::Unscrew => format!("removed_from({t}, {r}): held and clear of the stud tip"),
         Primitive::Hang => format!("tire_hung({t}, {r})"),
-        Primitive::Unhang => format!("not tire_hung({t}, {r}) and held({t})"),
+        Primitive::Unhang => format!("removed_from({t}, {r}): held and clear of the stud tips"),
     }
 }
 

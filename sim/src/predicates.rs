@@ -137,6 +137,44 @@ impl World {
         Ok(if ok { Verdict::yes(detail) } else { Verdict::no(detail) })
     }
 
+    /// `removed_from(object, reference)`: a nut held and clear of its stud's
+    /// tip, or a tire held and clear of its hub's stud tips (its underside
+    /// above them): the criterion of Unscrew and Unhang, for the demonstrator
+    /// and the robot alike. A nut lifted 1 mm up its stud is not removed.
+    pub fn removed_from(&self, object: ObjectId, reference: ObjectId) -> Result<Verdict, SimError> {
+        let o = self.scene().get(object);
+        let (tip, what) = match (o.kind, &self.scene().get(reference).kind) {
+            (ObjectKind::Nut, ObjectKind::Stud) => (self.stud_length(reference), "nut bottom"),
+            (ObjectKind::Tire, ObjectKind::Hub) => {
+                let studs = &self.scene().get(reference).parts;
+                (studs.iter().map(|&s| self.stud_length(s)).fold(0.0, f64::max), "tire underside")
+            }
+            _ => {
+                return Err(SimError::Invalid {
+                    what: "object".into(),
+                    why: format!(
+                        "removed_from(`{}`, `{}`): expected a nut and a stud or a tire and a hub",
+                        o.name,
+                        self.scene().get(reference).name
+                    ),
+                });
+            }
+        };
+        let held = self.held(object)?;
+        let z = (self.object_pose(reference).inverse() * self.object_pose(object)).translation.z;
+        let clear = z >= tip;
+        let detail = format!("{what} {:.1} mm up, tip at {:.1} mm; held: {}", z * 1e3, tip * 1e3, held.detail);
+        Ok(if clear && held.holds { Verdict::yes(detail) } else { Verdict::no(detail) })
+    }
+
+    /// Length (m) of stud `id` (0 for anything else).
+    fn stud_length(&self, id: ObjectId) -> f64 {
+        match self.scene().get(id).shape {
+            ShapeSpec::Stud { length, .. } => length,
+            _ => 0.0,
+        }
+    }
+
     /// `held(object)`: the demonstrator's hand grasps it, or both youBot
     /// fingers touch it and nothing but the robot does.
     pub fn held(&self, object: ObjectId) -> Result<Verdict, SimError> {

@@ -992,19 +992,10 @@ fn verify(run: &Run, step: usize, call: &PrimitiveCall, corrections: u32) -> Res
                 return fail(format!("tire_hung: {}", v.detail));
             }
         }
-        Primitive::Unscrew => {
-            let held = w.held(target)?;
-            let z = (w.object_pose(reference).inverse() * w.object_pose(target)).translation.z;
-            if !held.holds || z < stud_length(run.scene, reference) {
-                return fail(format!("held {}, nut bottom {:.3} m up the stud", held.holds, z));
-            }
-        }
-        Primitive::Unhang => {
-            let held = w.held(target)?;
-            let len = run.scene.get(reference).parts.first().map(|s| stud_length(run.scene, *s)).unwrap_or(0.045);
-            let z = (w.object_pose(reference).inverse() * w.object_pose(target)).translation.z;
-            if !held.holds || z < len {
-                return fail(format!("held {}, disc {:.3} m above the flange", held.holds, z));
+        Primitive::Unscrew | Primitive::Unhang => {
+            let v = w.removed_from(target, reference)?;
+            if !v.holds {
+                return fail(format!("removed_from: {}", v.detail));
             }
         }
     }
