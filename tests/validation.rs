@@ -50,7 +50,7 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     let runs = v["execution_runs"].as_array().unwrap();
     assert_eq!(runs.len(), 4);
     for s in v["execution"].as_array().unwrap() {
-        let (ok, n) = (s["successes"].as_u64().unwrap(), s["attempted"].as_u64().unwrap());
+        let (ok, n) = (s["successes"].as_u64().unwrap(), s["scheduled"].as_u64().unwrap());
         assert!(n >= 1 && ok * 4 >= n * 3, "{}: {ok}/{n}", s["primitive"]);
     }
 

@@ -41,6 +41,7 @@ pub mod table1;
 pub mod tasks;
 pub mod validate;
 pub mod verdict;
+pub mod wilson;
 
 pub use error::{ExecuteError, Result};
 

@@ -7,7 +7,7 @@ use crate::error::{ExecuteError, Result};
 use crate::feasibility::{Perturbation, perturbed_world};
 use crate::primitives::Execution;
 use crate::skill::{Case, Learned, learn};
-use crate::verdict::PrimitiveResult;
+use crate::verdict::{PrimitiveResult, Skipped};
 use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -79,8 +79,8 @@ pub struct SceneRun {
     pub perturbation: Perturbation,
     /// Every primitive attempted, in order.
     pub results: Vec<PrimitiveResult>,
-    /// Primitives not attempted because an earlier one failed.
-    pub skipped: Vec<String>,
+    /// Primitives not attempted because an earlier one failed (each counts as failed).
+    pub skipped: Vec<Skipped>,
     /// Wall time (s).
     pub wall_seconds: f64,
 }
@@ -96,7 +96,7 @@ pub struct Sequence<'a> {
     /// Every primitive attempted, in order.
     pub results: Vec<PrimitiveResult>,
     /// Primitives not attempted because an earlier one failed.
-    pub skipped: Vec<String>,
+    pub skipped: Vec<Skipped>,
 }
 
 impl<'a> Sequence<'a> {
@@ -112,10 +112,15 @@ impl<'a> Sequence<'a> {
         self.results.iter().any(|r| !r.success)
     }
 
-    /// Executes `call`, or lists it as skipped after a failure.
+    /// Executes `call`, or lists it as skipped after a failure (with that failure).
     pub fn step(&mut self, call: &PrimitiveCall) {
-        if self.failed() {
-            self.skipped.push(call.to_string());
+        if let Some(f) = self.results.iter().find(|r| !r.success) {
+            self.skipped.push(Skipped {
+                call: call.to_string(),
+                primitive: call.primitive.name().to_string(),
+                after: f.call.clone(),
+                cause: f.failure,
+            });
             return;
         }
         let tsr = self.skills.iter().find(|s| s.call.primitive == call.primitive).map(|s| &s.tsr);

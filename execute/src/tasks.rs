@@ -39,7 +39,7 @@ pub struct CommandRun {
     /// Every primitive attempted, in order.
     pub results: Vec<PrimitiveResult>,
     /// Primitives not attempted because an earlier one failed.
-    pub skipped: Vec<String>,
+    pub skipped: Vec<crate::verdict::Skipped>,
     /// The episode MCAP file, if recorded.
     pub recording: Option<String>,
     /// States recorded on `/tf` and `/youbot/joint_states`.

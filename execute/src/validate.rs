@@ -12,6 +12,7 @@ use crate::scenario::{SceneRun, Skill, learn_skills, perturbation, run_nut_episo
 use crate::skill::{Source, TSR_PRIMITIVES, cases};
 use crate::tasks::{CommandRun, run_command, run_learned_plan, teach_add_three_nuts};
 use crate::verdict::FailureClass;
+use crate::wilson::Wilson;
 use rayon::prelude::*;
 use serde::Serialize;
 use slhap_learning::hierarchy::learn_narrated;
@@ -68,11 +69,17 @@ pub struct LearnedSkill {
 pub struct PrimitiveSummary {
     /// The primitive.
     pub primitive: String,
-    /// Scenes in which it was attempted.
+    /// Times it was scheduled: attempted plus skipped after an earlier failure.
+    pub scheduled: usize,
+    /// Times it was attempted.
     pub attempted: usize,
-    /// Scenes in which its predicate held.
+    /// Times it was not attempted because an earlier primitive of its episode failed (failures).
+    pub skipped: usize,
+    /// Times its predicate held.
     pub successes: usize,
-    /// Failures per class.
+    /// 95 % Wilson interval of successes / scheduled.
+    pub wilson: Wilson,
+    /// Failures of attempts per class.
     pub failures: Vec<(FailureClass, usize)>,
     /// Median position error of the successes (mm).
     pub median_position_error_mm: Option<f64>,
@@ -114,19 +121,27 @@ impl ValidationReport {
     }
 }
 
-/// Summarises the runs per primitive, in execution order.
+/// Summarises the runs per primitive, in execution order: every scheduled primitive counts,
+/// one skipped after an earlier failure as a failure.
 pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
     EPISODE_ORDER
         .iter()
-        .filter(|p| runs.iter().flat_map(|r| r.results.iter()).any(|r| r.primitive == p.name()))
-        .map(|p| {
+        .filter_map(|p| {
             let rs: Vec<_> = runs.iter().flat_map(|r| r.results.iter()).filter(|r| r.primitive == p.name()).collect();
+            let skipped = runs.iter().flat_map(|r| r.skipped.iter()).filter(|s| s.primitive == p.name()).count();
+            if rs.is_empty() && skipped == 0 {
+                return None;
+            }
             let mut errs: Vec<f64> = rs.iter().filter(|r| r.success).filter_map(|r| r.position_error_mm).collect();
             errs.sort_by(f64::total_cmp);
-            PrimitiveSummary {
+            let successes = rs.iter().filter(|r| r.success).count();
+            Some(PrimitiveSummary {
                 primitive: p.name().to_string(),
+                scheduled: rs.len() + skipped,
                 attempted: rs.len(),
-                successes: rs.iter().filter(|r| r.success).count(),
+                skipped,
+                successes,
+                wilson: Wilson::of(successes, rs.len() + skipped),
                 failures: FailureClass::ALL
                     .iter()
                     .map(|c| (*c, rs.iter().filter(|r| r.failure == Some(*c)).count()))
@@ -134,7 +149,7 @@ pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
                     .collect(),
                 median_position_error_mm: errs.get(errs.len() / 2).copied(),
                 max_position_error_mm: errs.last().copied(),
-            }
+            })
         })
         .collect()
 }

@@ -72,6 +72,30 @@ impl From<crate::ExecuteError> for Failure {
     }
 }
 
+/// A scheduled primitive not attempted because an earlier one of its episode failed: it
+/// counts as a failure of its own primitive, with the failure that caused it.
+#[derive(Debug, Clone, Serialize)]
+pub struct Skipped {
+    /// The call, e.g. `PutDownNut(nut 1, table)`.
+    pub call: String,
+    /// The primitive's name.
+    pub primitive: String,
+    /// The call whose failure stopped the episode.
+    pub after: String,
+    /// That failure's class.
+    pub cause: Option<FailureClass>,
+}
+
+impl std::fmt::Display for Skipped {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} (not attempted: {} failed", self.call, self.after)?;
+        match self.cause {
+            Some(c) => write!(f, ", {})", c.name()),
+            None => write!(f, ")"),
+        }
+    }
+}
+
 /// The outcome of one executed primitive.
 #[derive(Debug, Clone, Serialize)]
 pub struct PrimitiveResult {

@@ -10,16 +10,20 @@ pub fn summary_text(summary: &[PrimitiveSummary]) -> Result<String, std::fmt::Er
     let mut out = String::new();
     writeln!(
         out,
-        "{:<12} {:>9} {:>10}  failures   (goal mm: median distance of the object from its goal: the end of its planned path, the lifted or the put-down pose)",
-        "primitive", "successes", "goal mm"
+        "{:<12} {:>9} {:>13} {:>10}  failures   (successes of scheduled, a primitive skipped after an earlier failure counting as failed; 95 % Wilson interval; goal mm: median distance of the object from its goal: the end of its planned path, the lifted or the put-down pose)",
+        "primitive", "successes", "95 % interval", "goal mm"
     )?;
     for s in summary {
-        let f: Vec<String> = s.failures.iter().map(|(c, k)| format!("{} {k}", c.name())).collect();
+        let mut f: Vec<String> = s.failures.iter().map(|(c, k)| format!("{} {k}", c.name())).collect();
+        if s.skipped > 0 {
+            f.push(format!("skipped {}", s.skipped));
+        }
         writeln!(
             out,
-            "{:<12} {:>9} {:>10}  {}",
+            "{:<12} {:>9} {:>13} {:>10}  {}",
             s.primitive,
-            format!("{}/{}", s.successes, s.attempted),
+            format!("{}/{}", s.successes, s.scheduled),
+            format!("{:.0}–{:.0} %", 100.0 * s.wilson.low, 100.0 * s.wilson.high),
             s.median_position_error_mm.map(|e| format!("{e:.2}")).unwrap_or_else(|| "-".into()),
             if f.is_empty() { "-".to_string() } else { f.join(", ") }
         )?;

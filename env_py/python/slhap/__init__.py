@@ -86,12 +86,12 @@ def validate(
     default mockup) and ``perturb`` seeded perturbations of it, the taught command ``command``
     times and main1 ``main1`` times (recorded as episode MCAP files in ``record``).
 
-    Returns the report: ``summary`` (per primitive: attempted, successes, failure classes, goal
-    errors), ``runs`` (every verdict per scene), ``commands``, ``main1``, ``learned``. Bad input
+    Returns the report: ``summary`` (per primitive: scheduled, attempted, skipped after an
+    earlier failure, successes, their 95 % Wilson interval, failure classes, goal errors), ``runs`` (every verdict per scene), ``commands``, ``main1``, ``learned``. Bad input
     raises ``ValueError`` naming the argument; a panic in Rust raises ``RuntimeError``.
 
     >>> report = slhap.validate(perturb=1, seed=3)               # doctest: +SKIP
-    >>> assert all(s["successes"] == s["attempted"] for s in report["summary"])  # doctest: +SKIP
+    >>> assert all(s["successes"] == s["scheduled"] for s in report["summary"])  # doctest: +SKIP
     """
     paths = [str(p) for p in (recordings or [])]
     text = _native.validate_json(
