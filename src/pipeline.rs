@@ -270,7 +270,8 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let t = std::time::Instant::now();
     let skills = slhap_execute::scenario::skills_of(&cases, &learned);
     let bar = crate::progress::Bar::new(progress);
-    let runs = slhap_execute::validate::run_scenes(&scene, &skills, PIPELINE_PERTURBED + 1, seed, &|p| bar.report(p))?;
+    let exact = slhap_sim::perception::PerceptionParams::exact();
+    let runs = slhap_execute::validate::run_scenes(&scene, &skills, PIPELINE_PERTURBED + 1, seed, &exact, &|p| bar.report(p))?;
     drop(bar);
     let execution = slhap_execute::validate::summarise(&runs);
     // The learned command "add three nuts to the right hub" (taught in the

@@ -586,7 +586,7 @@ fn validate_json(
         Some(path) => slhap_sim::Scene::load(std::path::Path::new(path)),
     }
     .map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
-    let spec = ValidateSpec { source: Some(source), perturb, seed, command, main1, record };
+    let spec = ValidateSpec { source: Some(source), perturb, seed, command, main1, record, perception: None };
     let run = || -> Result<String, String> {
         let users = if paths.is_empty() {
             vec![default_user(1).map_err(|e| e.to_string())?]

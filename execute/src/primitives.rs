@@ -15,6 +15,7 @@ use slhap_learning::plan::{BridgeParams, PlannerParams, Variant as PlanVariant, 
 use slhap_learning::tsr::LearnedTsr;
 use slhap_sim::ObjectId;
 use slhap_sim::World;
+use slhap_sim::perception::{Perception, PerceptionParams};
 use slhap_sim::task::{Primitive, PrimitiveCall};
 
 /// Settling time after a primitive, before its predicate is checked (s).
@@ -58,7 +59,17 @@ pub struct Execution {
     /// The joint path a grasp was placed with, after its descent (arm joints, times from its
     /// start): the way out if the path re-solved for the measured grasp is not reachable.
     placed_rest: Option<(Vec<[f64; 5]>, Vec<f64>)>,
+    /// What the robot sees of the objects (exact unless set with `with_perception`).
+    pub perception: Perception,
 }
+
+/// Looks averaged into one estimate of an object's pose.
+pub const LOOKS: usize = 5;
+/// Rounds of [`LOOKS`] looks before an unseen object fails the primitive; the robot waits
+/// [`LOOK_WAIT`] between rounds.
+pub const LOOK_ROUNDS: usize = 3;
+/// See [`LOOK_ROUNDS`] (s).
+pub const LOOK_WAIT: f64 = 0.3;
 
 /// What a primitive's motion measured, for its result.
 struct Outcome {
@@ -72,7 +83,30 @@ impl Execution {
     /// Starts executing in `world` with planner seed `seed`.
     pub fn new(mut world: World, seed: u64) -> Result<Execution, Failure> {
         crate::grasp::set_grip(&mut world)?;
-        Ok(Execution { world, held: None, seed, calls: 0, planning: 0.0, placed_rest: None })
+        let perception =
+            Perception::new(PerceptionParams::exact(), seed).map_err(|e| Failure::new(FailureClass::Occluded, e.to_string()))?;
+        Ok(Execution { world, held: None, seed, calls: 0, planning: 0.0, placed_rest: None, perception })
+    }
+
+    /// This execution deciding from `perception` instead of exact poses.
+    pub fn with_perception(mut self, perception: Perception) -> Self {
+        self.perception = perception;
+        self
+    }
+
+    /// The pose of `object` as the robot perceives it: the mean of [`LOOKS`] looks, looking
+    /// again after [`LOOK_WAIT`] up to [`LOOK_ROUNDS`] times while every look is occluded.
+    pub fn seen(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
+        for round in 0..LOOK_ROUNDS {
+            if let Some(p) = self.perception.estimate(&self.world, object, LOOKS) {
+                return Ok(p);
+            }
+            if round + 1 < LOOK_ROUNDS {
+                self.world.step_for(LOOK_WAIT);
+            }
+        }
+        let name = &self.world.scene().get(object).name;
+        Err(Failure::new(FailureClass::Occluded, format!("`{name}` not seen in {} looks", LOOKS * LOOK_ROUNDS)))
     }
 
     fn next_seed(&mut self) -> u64 {
@@ -186,7 +220,7 @@ impl Execution {
     fn held_grasp(&mut self, object: ObjectId, what: &str) -> Result<Isometry3<f64>, Failure> {
         match self.held {
             Some((o, _)) if o == object && self.world.held_by_youbot() == Some(object) => {
-                let g = self.world.youbot_tip_pose()?.inverse() * self.world.object_pose(object);
+                let g = self.world.youbot_tip_pose()?.inverse() * self.seen(object)?;
                 self.held = Some((object, g));
                 Ok(g)
             }
@@ -223,8 +257,9 @@ impl Execution {
     /// not move between them. Returns the grasp transform measured after closing.
     fn grasp_nut(&mut self, nut: ObjectId, after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>) -> Result<Isometry3<f64>, Failure> {
         self.grasp_retrying(APPROACH, |me| {
-            let grasps = nut_grasps(&me.world.object_pose(nut), heading(&me.commanded_tip()?));
-            me.grasp_object(nut, grasps, true, APPROACH, &after)
+            let pose = me.seen(nut)?;
+            let grasps = nut_grasps(&pose, heading(&me.commanded_tip()?));
+            me.grasp_object(nut, &pose, grasps, true, APPROACH, &after)
         })
     }
 
@@ -258,14 +293,17 @@ impl Execution {
             _ => return Err(Failure::new(FailureClass::Grasp, "not a wheel")),
         };
         self.grasp_retrying(approach, |me| {
-            let grasps = knob_grasps(&me.world.object_pose(tire), &spec, heading(&me.commanded_tip()?));
-            me.grasp_object(tire, grasps, false, approach, &after)
+            let pose = me.seen(tire)?;
+            let grasps = knob_grasps(&pose, &spec, heading(&me.commanded_tip()?));
+            me.grasp_object(tire, &pose, grasps, false, approach, &after)
         })
     }
 
+    /// Grasps `object`, perceived at `pose`, with the first of `grasps` the arm reaches.
     fn grasp_object(
         &mut self,
         object: ObjectId,
+        pose: &Isometry3<f64>,
         grasps: Vec<Isometry3<f64>>,
         spin_free: bool,
         approach: f64,
@@ -277,7 +315,7 @@ impl Execution {
             Some(w) => set_opening(&mut self.world, w)?,
             None => gripper(&mut self.world, false)?,
         }
-        let pose = self.world.object_pose(object);
+        let pose = *pose;
         let checker = self.checker()?;
         // The object leaves with the gripper along `after`: checked against the robot's base.
         let mut along = self
@@ -390,12 +428,14 @@ impl Execution {
         let reference = self.world.id(&call.reference)?;
         match call.primitive {
             Primitive::PickUpNut | Primitive::PickUpTire => {
+                // The verdict's lift is measured from the true start; the plan uses the seen one.
                 let start = self.world.object_pose(object);
+                let seen = self.seen(object)?;
                 // The wheel's knob stands 5 cm above the table: a lower lift keeps the gripper
                 // within the height a 5-joint arm reaches pointing down from beside the table.
                 let lift_by = if call.primitive == Primitive::PickUpTire { TIRE_LIFT } else { LIFT };
                 let lift = move |grasp: &Isometry3<f64>| {
-                    let g = start * grasp.inverse();
+                    let g = seen * grasp.inverse();
                     line(&g, &raised(&g, lift_by))
                 };
                 if call.primitive == Primitive::PickUpNut {
@@ -425,10 +465,10 @@ impl Execution {
                 let t = std::time::Instant::now();
                 let feas = feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
                 self.planning += t.elapsed().as_secs_f64();
-                let at = self.world.object_pose(reference);
+                let at = self.seen(reference)?;
                 let l = if inserting { Self::seated_on(&feas, &at, learned)? } else { learned.transformed(&at) };
                 let stud = match &self.world.scene().get(reference).shape {
-                    slhap_sim::scene::ShapeSpec::Stud { length, .. } if is_nut => Some((self.world.object_pose(reference), *length)),
+                    slhap_sim::scene::ShapeSpec::Stud { length, .. } if is_nut => Some((at, *length)),
                     _ => None,
                 };
                 let dense_path = |planned: &[Isometry3<f64>]| match &stud {

@@ -13,6 +13,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use slhap_learning::tsr::LearnedTsr;
+use slhap_sim::perception::{Perception, PerceptionParams};
 use slhap_sim::task::{Primitive, PrimitiveCall};
 use slhap_sim::{ObjectId, ObjectKind, Scene, World};
 
@@ -92,7 +93,7 @@ pub struct Sequence<'a> {
     /// The execution.
     pub exec: Execution,
     skills: &'a [Skill],
-    starts: Vec<Isometry3<f64>>,
+    starts: Vec<Option<Isometry3<f64>>>,
     /// Every primitive attempted, in order.
     pub results: Vec<PrimitiveResult>,
     /// Primitives not attempted because an earlier one failed.
@@ -100,10 +101,13 @@ pub struct Sequence<'a> {
 }
 
 impl<'a> Sequence<'a> {
-    /// Starts in `world` with `skills` and planner seed `seed`.
-    pub fn new(world: World, skills: &'a [Skill], seed: u64) -> Result<Sequence<'a>> {
-        let starts = (0..world.scene().objects.len()).map(|i| world.object_pose(ObjectId(i))).collect();
-        let exec = Execution::new(world, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?;
+    /// Starts in `world` with `skills`, planner seed `seed` and a sensor of `perception` seeded
+    /// from `seed` (its biases are this world's); each object's put-down place is where the
+    /// robot sees it at the start.
+    pub fn new(world: World, skills: &'a [Skill], seed: u64, perception: &PerceptionParams) -> Result<Sequence<'a>> {
+        let sensor = Perception::new(*perception, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?;
+        let mut exec = Execution::new(world, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?.with_perception(sensor);
+        let starts = (0..exec.world.scene().objects.len()).map(|i| exec.seen(ObjectId(i)).ok()).collect();
         Ok(Sequence { exec, skills, starts, results: Vec::new(), skipped: Vec::new() })
     }
 
@@ -124,7 +128,7 @@ impl<'a> Sequence<'a> {
             return;
         }
         let tsr = self.skills.iter().find(|s| s.call.primitive == call.primitive).map(|s| &s.tsr);
-        let place = self.exec.world.scene().id(&call.target).map(|i| self.starts[i.0]);
+        let place = self.exec.world.scene().id(&call.target).and_then(|i| self.starts[i.0]);
         let r = self.exec.run(call, tsr, place.as_ref());
         self.results.push(r);
     }
@@ -135,24 +139,41 @@ impl<'a> Sequence<'a> {
     }
 }
 
-/// Runs PickUpNut, Screw, Unscrew, PutDownNut with the nut and stud of the Screw among
-/// `skills` in `scene` perturbed by `p`; a primitive runs only if the one before succeeded.
-pub fn run_nut_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> Result<SceneRun> {
-    run_episode(scene, skills, [Primitive::PickUpNut, Primitive::Screw, Primitive::Unscrew, Primitive::PutDownNut], index, p, seed)
+/// The two episodes every scene runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Episode {
+    /// PickUpNut, Screw, Unscrew, PutDownNut with the nut and stud of the learned Screw.
+    Nut,
+    /// PickUpTire, Hang, Unhang, PutDownTire with the wheel and hub of the learned Hang (the
+    /// hub moved and turned, a box beside it).
+    Tire,
 }
 
-/// Runs PickUpTire, Hang, Unhang, PutDownTire with the wheel and hub of the Hang among
-/// `skills` in `scene` perturbed by `p` (the Hang's hub moved and turned, a box beside it);
-/// a primitive runs only if the one before succeeded.
-pub fn run_tire_episode(scene: &Scene, skills: &[Skill], index: usize, p: &Perturbation, seed: u64) -> Result<SceneRun> {
-    run_episode(scene, skills, [Primitive::PickUpTire, Primitive::Hang, Primitive::Unhang, Primitive::PutDownTire], index, p, seed)
+impl Episode {
+    /// Its four primitives, in order.
+    pub fn steps(self) -> [Primitive; 4] {
+        match self {
+            Episode::Nut => [Primitive::PickUpNut, Primitive::Screw, Primitive::Unscrew, Primitive::PutDownNut],
+            Episode::Tire => [Primitive::PickUpTire, Primitive::Hang, Primitive::Unhang, Primitive::PutDownTire],
+        }
+    }
 }
 
-/// `steps`: picks the object of the learned insertion (`steps[1]`) up from the table, inserts it
-/// onto that insertion's reference, takes it off again (`steps[2]`, learned too) and puts it
-/// down, in `scene` perturbed by `p` at the reference's hub.
-fn run_episode(scene: &Scene, skills: &[Skill], steps: [Primitive; 4], index: usize, p: &Perturbation, seed: u64) -> Result<SceneRun> {
+/// Runs `episode` with `skills` in `scene` perturbed by `p` at the reference's hub: picks the
+/// object of the learned insertion up from the table, inserts it onto that insertion's
+/// reference, takes it off again (learned too) and puts it down; a primitive runs only if the
+/// one before succeeded. The robot decides from `seen`.
+pub fn run_episode(
+    scene: &Scene,
+    skills: &[Skill],
+    episode: Episode,
+    index: usize,
+    p: &Perturbation,
+    seed: u64,
+    seen: &PerceptionParams,
+) -> Result<SceneRun> {
     let t = std::time::Instant::now();
+    let steps = episode.steps();
     let learned =
         |p: Primitive| skills.iter().find(|s| s.call.primitive == p).ok_or_else(|| crate::invalid!("no {} was learned", p.name()));
     let (skill, insert) = (learned(steps[1])?, steps[1]);
@@ -167,7 +188,7 @@ fn run_episode(scene: &Scene, skills: &[Skill], steps: [Primitive; 4], index: us
     if scene.robot.is_none() {
         crate::bail!("the scene has no robot");
     }
-    let mut seq = Sequence::new(perturbed_world(scene, onto_id, p)?, skills, seed)?;
+    let mut seq = Sequence::new(perturbed_world(scene, onto_id, p)?, skills, seed, seen)?;
     for (k, primitive) in steps.into_iter().enumerate() {
         let reference = if k == 1 || k == 2 { onto.clone() } else { table.clone() };
         seq.step(&PrimitiveCall { primitive, target: object.clone(), reference });

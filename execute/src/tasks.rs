@@ -147,7 +147,8 @@ fn run_expansions(
         Some(p) => Some(ExecutionRecording::start(p, &mut world, command, &calls, seed)?),
         None => None,
     };
-    let mut seq = Sequence::new(world, skills, seed)?;
+    // The command and main1 still decide from exact poses (issue 18 item 3 covers the scenes' episodes so far).
+    let mut seq = Sequence::new(world, skills, seed, &slhap_sim::perception::PerceptionParams::exact())?;
     let mut calls = calls.iter().peekable();
     let mut narration = Vec::new();
     for ev in expansions.iter().flat_map(|e| &e.events) {

@@ -8,7 +8,7 @@
 //! [`validate`] is the one entry point, for the command line, Rust tests and Python.
 
 use crate::error::{Context as _, Result};
-use crate::scenario::{SceneRun, Skill, learn_skills, perturbation, run_nut_episode, run_tire_episode};
+use crate::scenario::{Episode, SceneRun, Skill, learn_skills, perturbation, run_episode};
 use crate::skill::{Source, TSR_PRIMITIVES, cases};
 use crate::tasks::{CommandRun, run_command, run_learned_plan, teach_add_three_nuts};
 use crate::verdict::FailureClass;
@@ -18,6 +18,7 @@ use serde::Serialize;
 use slhap_learning::hierarchy::learn_narrated;
 use slhap_sim::Scene;
 use slhap_sim::demonstration::UserRecordings;
+use slhap_sim::perception::PerceptionParams;
 use slhap_sim::progress::{Counter, ProgressFn};
 use slhap_sim::task::Primitive;
 use std::path::PathBuf;
@@ -51,6 +52,8 @@ pub struct ValidateSpec {
     /// A folder to record the command's and main1's executions in
     /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
     pub record: Option<PathBuf>,
+    /// What the robot sees of the objects in the scenes' episodes; `None`: exact poses.
+    pub perception: Option<PerceptionParams>,
 }
 
 /// A skill as the report lists it.
@@ -157,14 +160,22 @@ pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
 /// Executes the nut episode and the wheel episode with `skills` in `scenes` scenes: `scene`
 /// itself and seeded perturbations of it, each episode in its own world, in parallel. A
 /// scene's run lists the nut episode's primitives, then the wheel's.
-pub fn run_scenes(scene: &Scene, skills: &[Skill], scenes: usize, seed: u64, progress: ProgressFn) -> Result<Vec<SceneRun>> {
+/// `seen` is the robot's perception, a sensor of it per episode seeded like its planners.
+pub fn run_scenes(
+    scene: &Scene,
+    skills: &[Skill],
+    scenes: usize,
+    seed: u64,
+    seen: &PerceptionParams,
+    progress: ProgressFn,
+) -> Result<Vec<SceneRun>> {
     let counter = Counter::new("executing episodes", 2 * scenes, progress);
     let episodes: Vec<Result<SceneRun>> = (0..2 * scenes)
         .into_par_iter()
         .map(|j| {
             let (i, wheel) = (j / 2, j % 2 == 1);
             let (p, s) = (perturbation(seed, i), seed.wrapping_add(i as u64));
-            let out = if wheel { run_tire_episode(scene, skills, i, &p, s) } else { run_nut_episode(scene, skills, i, &p, s) };
+            let out = run_episode(scene, skills, if wheel { Episode::Tire } else { Episode::Nut }, i, &p, s, seen);
             counter.inc();
             out
         })
@@ -212,7 +223,7 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     };
     let learning_seconds = t.elapsed().as_secs_f64();
     let scenes = spec.perturb + 1;
-    let runs = run_scenes(scene, &skills, scenes, spec.seed, progress)?;
+    let runs = run_scenes(scene, &skills, scenes, spec.seed, &spec.perception.unwrap_or_else(PerceptionParams::exact), progress)?;
     let summary = summarise(&runs);
     let file = |name: &str, seed: u64| spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));
     let commands: Vec<CommandRun> = if spec.command > 0 {

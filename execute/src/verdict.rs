@@ -16,11 +16,14 @@ pub enum FailureClass {
     Contact,
     /// The fingers did not close on the object, or it slipped out.
     Grasp,
+    /// The object was not seen (every look occluded).
+    Occluded,
 }
 
 impl FailureClass {
     /// Every class, in report order.
-    pub const ALL: [FailureClass; 4] = [FailureClass::PlanningTimeOut, FailureClass::Ik, FailureClass::Contact, FailureClass::Grasp];
+    pub const ALL: [FailureClass; 5] =
+        [FailureClass::PlanningTimeOut, FailureClass::Ik, FailureClass::Contact, FailureClass::Grasp, FailureClass::Occluded];
 
     /// The name used in reports.
     pub fn name(self) -> &'static str {
@@ -29,6 +32,7 @@ impl FailureClass {
             FailureClass::Ik => "IK",
             FailureClass::Contact => "contact",
             FailureClass::Grasp => "grasp",
+            FailureClass::Occluded => "occluded",
         }
     }
 }

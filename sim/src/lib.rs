@@ -4,6 +4,7 @@ pub mod angle;
 pub mod demonstration;
 pub mod error;
 pub mod geometry;
+pub mod perception;
 pub mod predicates;
 pub mod progress;
 pub mod query;

@@ -41,9 +41,22 @@ pub struct ValidateArgs {
     /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
     #[arg(long)]
     record: Option<std::path::PathBuf>,
+    /// Perception noise of the scenes' episodes, as a multiple of the default (1: the
+    /// demonstrations' 1 mm / 0.5° mocap noise per look, a 0.5 mm / 0.25° bias per object, 5 %
+    /// of looks occluded; 0: exact poses, the default for now). The verdicts stay the physics'.
+    #[arg(long, value_name = "K", default_value_t = 0.0)]
+    perception: f64,
     /// Print JSON.
     #[arg(long)]
     json: bool,
+}
+
+/// `--perception K`: exact poses for 0, else the defaults scaled by K.
+fn perception_of(k: f64) -> Result<Option<slhap_sim::perception::PerceptionParams>, UsageError> {
+    if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
+        return Err(UsageError(format!("--perception {k}: expected a multiple of the default noise from 0 to 10")));
+    }
+    Ok((k > 0.0).then(|| slhap_sim::perception::PerceptionParams::scaled(k)))
 }
 
 /// Runs `slhap validate`.
@@ -74,6 +87,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
         command: a.command,
         main1: a.main1,
         record: a.record.clone(),
+        perception: perception_of(a.perception)?,
     };
     let bar = crate::progress::Bar::new(!a.json);
     let report = validate(&scene, &user, &spec, &|p| bar.report(p))?;
@@ -118,4 +132,18 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     }
     println!("wall time {:.1} s", report.wall_seconds);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn perception_flag_is_a_checked_multiple_of_the_default() {
+        assert_eq!(perception_of(0.0).unwrap(), None);
+        let p = perception_of(2.0).unwrap().unwrap();
+        assert_eq!(p.position_sd, 2.0 * slhap_sim::perception::PerceptionParams::default().position_sd);
+        assert_eq!(perception_of(-1.0).unwrap_err().0, "--perception -1: expected a multiple of the default noise from 0 to 10");
+        assert!(perception_of(f64::NAN).is_err());
+    }
 }
