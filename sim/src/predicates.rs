@@ -144,10 +144,10 @@ impl World {
     pub fn removed_from(&self, object: ObjectId, reference: ObjectId) -> Result<Verdict, SimError> {
         let o = self.scene().get(object);
         let (tip, what) = match (o.kind, &self.scene().get(reference).kind) {
-            (ObjectKind::Nut, ObjectKind::Stud) => (self.stud_length(reference), "nut bottom"),
+            (ObjectKind::Nut, ObjectKind::Stud) => (self.scene().stud_length(reference).unwrap_or(0.0), "nut bottom"),
             (ObjectKind::Tire, ObjectKind::Hub) => {
                 let studs = &self.scene().get(reference).parts;
-                (studs.iter().map(|&s| self.stud_length(s)).fold(0.0, f64::max), "tire underside")
+                (studs.iter().filter_map(|&s| self.scene().stud_length(s)).fold(0.0, f64::max), "tire underside")
             }
             _ => {
                 return Err(SimError::Invalid {
@@ -165,14 +165,6 @@ impl World {
         let clear = z >= tip;
         let detail = format!("{what} {:.1} mm up, tip at {:.1} mm; held: {}", z * 1e3, tip * 1e3, held.detail);
         Ok(if clear && held.holds { Verdict::yes(detail) } else { Verdict::no(detail) })
-    }
-
-    /// Length (m) of stud `id` (0 for anything else).
-    fn stud_length(&self, id: ObjectId) -> f64 {
-        match self.scene().get(id).shape {
-            ShapeSpec::Stud { length, .. } => length,
-            _ => 0.0,
-        }
     }
 
     /// `held(object)`: the demonstrator's hand grasps it, or both youBot

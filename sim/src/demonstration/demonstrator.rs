@@ -287,11 +287,9 @@ fn shape_of_tire(scene: &Scene, id: ObjectId) -> Option<crate::scene::TireSpec> 
     }
 }
 
+/// Length (m) of stud `id`, or the mockup's 45 mm for anything else.
 fn stud_length(scene: &Scene, id: ObjectId) -> f64 {
-    match scene.get(id).shape {
-        ShapeSpec::Stud { length, .. } => length,
-        _ => 0.045,
-    }
+    scene.stud_length(id).unwrap_or(0.045)
 }
 
 fn up(p: &Isometry3<f64>, dz: f64) -> Isometry3<f64> {

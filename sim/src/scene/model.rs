@@ -216,6 +216,14 @@ impl Scene {
         &self.objects[id.0]
     }
 
+    /// The length (m) of stud `id`, `None` if it is not a stud.
+    pub fn stud_length(&self, id: ObjectId) -> Option<f64> {
+        match self.get(id).shape {
+            ShapeSpec::Stud { length, .. } => Some(length),
+            _ => None,
+        }
+    }
+
     /// The ids of every object of kind `kind`, in file order.
     pub fn of_kind(&self, kind: ObjectKind) -> Vec<ObjectId> {
         (0..self.objects.len()).filter(|&i| self.objects[i].kind == kind).map(ObjectId).collect()
