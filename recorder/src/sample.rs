@@ -140,7 +140,7 @@ pub fn sample_demonstration(seed: u64, frames: usize) -> Demonstration {
     let snapshot = |demo: usize, phase: SnapshotPhase, time: f64| {
         let mut features = BTreeMap::new();
         for (j, name) in ["base_link", "nut_1"].iter().enumerate() {
-            for (a, suffix) in ["x", "y", "z", "ox", "oy", "oz", "ow"].iter().enumerate() {
+            for (a, suffix) in slhap_sim::demonstration::POSE_SUFFIXES.iter().enumerate() {
                 features.insert(format!("{name}_{suffix}"), Some(unit(seed, 300 + demo as u64 + j as u64, a as u64)));
             }
         }

@@ -233,7 +233,7 @@ pub struct CarriedPose {
 
 /// The seven snapshot keys of a frame's pose.
 fn pose_keys(frame: &str) -> [String; 7] {
-    ["x", "y", "z", "ox", "oy", "oz", "ow"].map(|s| format!("{frame}_{s}"))
+    slhap_sim::demonstration::POSE_SUFFIXES.map(|s| format!("{frame}_{s}"))
 }
 
 /// The demonstrations with every still frame's pose filled in from the other snapshot where one

@@ -30,10 +30,8 @@ impl Snapshot {
 
     /// Sets the seven pose entries of `frame` (position, then quaternion x, y, z, w).
     pub fn set_pose(&mut self, frame: &str, position: [f64; 3], quaternion_xyzw: [f64; 4]) {
-        for (suffix, v) in ["x", "y", "z"].iter().zip(position) {
-            self.set(format!("{frame}_{suffix}"), v);
-        }
-        for (suffix, v) in ["ox", "oy", "oz", "ow"].iter().zip(quaternion_xyzw) {
+        let values = position.into_iter().chain(quaternion_xyzw);
+        for (suffix, v) in slhap_sim::demonstration::POSE_SUFFIXES.iter().zip(values) {
             self.set(format!("{frame}_{suffix}"), v);
         }
     }

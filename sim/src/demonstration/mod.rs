@@ -20,7 +20,7 @@ pub use moves::{
 pub use noise_kind::{LevelError, NoiseKind};
 pub use record::{
     DemoMeta, Demonstration, FeatureSnapshot, JointStateSample, MocapFrame, NarrationTruth, NoiseParams, OCCLUSION_SECONDS, OUTLIER_JUMP,
-    PrimitiveSpan, QUATERNION_NORM_TOLERANCE, RecordKind, SnapshotPhase, UserRecordings, Utterance, VisualKind, VisualShape,
+    POSE_SUFFIXES, PrimitiveSpan, QUATERNION_NORM_TOLERANCE, RecordKind, SnapshotPhase, UserRecordings, Utterance, VisualKind, VisualShape,
 };
 pub use user::{UserStyle, demo_seed, user_name};
 pub use visuals::scene_visuals;

@@ -157,9 +157,7 @@ pub fn feature_snapshot(world: &World, noise: &NoiseParams, rng: &mut ChaCha8Rng
             p.rotation
         };
         let qq = q.quaternion();
-        for (suffix, v) in
-            [("x", t.x + n(rng)), ("y", t.y + n(rng)), ("z", t.z + n(rng)), ("ox", qq.i), ("oy", qq.j), ("oz", qq.k), ("ow", qq.w)]
-        {
+        for (suffix, v) in POSE_SUFFIXES.iter().zip([t.x + n(rng), t.y + n(rng), t.z + n(rng), qq.i, qq.j, qq.k, qq.w]) {
             f.insert(format!("{name}_{suffix}"), Some(v));
         }
     }

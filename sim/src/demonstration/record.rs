@@ -227,6 +227,10 @@ pub enum SnapshotPhase {
 /// be: a recorder's rounding, not a zero or unnormalised quaternion.
 pub const QUATERNION_NORM_TOLERANCE: f64 = 0.1;
 
+/// The suffixes of a frame's seven snapshot features, as the original teleoperation recorder
+/// named them: `<frame>_x`, `_y`, `_z` (position), then `_ox`, `_oy`, `_oz`, `_ow` (quaternion).
+pub const POSE_SUFFIXES: [&str; 7] = ["x", "y", "z", "ox", "oy", "oz", "ow"];
+
 /// A feature snapshot: named numbers, `None` for a lost marker.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FeatureSnapshot {
