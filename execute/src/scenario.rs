@@ -107,7 +107,10 @@ impl<'a> Sequence<'a> {
     pub fn new(world: World, skills: &'a [Skill], seed: u64, perception: &PerceptionParams) -> Result<Sequence<'a>> {
         let sensor = Perception::new(*perception, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?;
         let mut exec = Execution::new(world, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?.with_perception(sensor);
-        let starts = (0..exec.world.scene().objects.len()).map(|i| exec.seen(ObjectId(i)).ok()).collect();
+        // Only what can be put down has a put-down place; fixed objects are not looked at.
+        let starts = (0..exec.world.scene().objects.len())
+            .map(|i| if exec.world.scene().objects[i].is_dynamic() { exec.seen(ObjectId(i)).ok() } else { None })
+            .collect();
         Ok(Sequence { exec, skills, starts, results: Vec::new(), skipped: Vec::new() })
     }
 

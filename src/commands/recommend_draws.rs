@@ -8,7 +8,7 @@ use crate::commands::recommend::FileInput;
 use crate::text::relevance::template_number;
 use serde::Serialize;
 use slhap_learning::relevance::{
-    EvaluationSpec, ExperimentLabels, KnowledgeBase, Measure, RelevanceConfig, WinnerCount, draw_winners, evaluate,
+    EvaluationSpec, ExperimentLabels, KnowledgeBase, Measure, RelevanceConfig, WinnerCount, draw_winners, evaluate, top_winner,
 };
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -98,8 +98,8 @@ pub fn file_draws(
             .map_err(|e| input.usage_error(e))?
             .into_iter()
             .map(|r| DrawRow {
-                top_fraction: r.winners.first().map_or(0.0, |w| w.draws as f64 / r.draws as f64),
-                no_winner: r.draws - r.winners.iter().map(|w| w.draws).sum::<usize>(),
+                top_fraction: top_winner(&r.winners, r.draws).map_or(0.0, |t| t.1),
+                no_winner: r.no_winner,
                 demonstrations: r.demonstrations,
                 measure: r.measure,
                 winners: r.winners,

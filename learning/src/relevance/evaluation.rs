@@ -71,6 +71,13 @@ pub struct EvaluationRow {
     pub mean_ndcg_at_3: f64,
     /// Winning templates, most frequent first (ties by name).
     pub winners: Vec<WinnerCount>,
+    /// Draws in which no template was rankable.
+    pub no_winner: usize,
+}
+
+/// The most frequent of `winners` and the fraction of `draws` it won.
+pub fn top_winner(winners: &[WinnerCount], draws: usize) -> Option<(&str, f64)> {
+    winners.first().map(|w| (w.template.as_str(), w.draws as f64 / draws as f64))
 }
 
 /// The winners over random draws for one demonstration count and measure, without labels.
@@ -91,7 +98,7 @@ pub struct WinnerRow {
 impl WinnerRow {
     /// The most frequent winner and the fraction of draws it won.
     pub fn top(&self) -> Option<(&str, f64)> {
-        self.winners.first().map(|w| (w.template.as_str(), w.draws as f64 / self.draws as f64))
+        top_winner(&self.winners, self.draws)
     }
 }
 
@@ -206,7 +213,7 @@ pub fn evaluate(
     let mut rows = Vec::new();
     for (block, &n) in blocks.iter().zip(&spec.counts) {
         for (mi, &measure) in spec.measures.iter().enumerate() {
-            let (winners, _) = winners_of(block, mi);
+            let (winners, no_winner) = winners_of(block, mi);
             let (mut wins, mut n1, mut n3) = (0, 0.0, 0.0);
             for draw in block {
                 let (win, a, b) = draw[mi].1;
@@ -225,6 +232,7 @@ pub fn evaluate(
                 mean_ndcg_at_1: n1 / d,
                 mean_ndcg_at_3: n3 / d,
                 winners,
+                no_winner,
             });
         }
     }

@@ -39,7 +39,7 @@ mod synthetic;
 
 pub use config::{ChangeTest, Measure, RelevanceConfig};
 pub use error::{RelevanceError, Result};
-pub use evaluation::{EvaluationRow, EvaluationSpec, WinnerCount, WinnerRow, draw_winners, evaluate};
+pub use evaluation::{EvaluationRow, EvaluationSpec, WinnerCount, WinnerRow, draw_winners, evaluate, top_winner};
 pub use features::{CarriedPose, FeatureColumn, FeatureTable};
 pub use goal::{FeatureTarget, FrameGoal, Goal, GoalCheck, TargetCheck, predict_goal};
 pub use knowledge_base::{FeatureDef, FeatureKind, KnowledgeBase, Metric, Template, TemplateType};
