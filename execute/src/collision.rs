@@ -191,6 +191,16 @@ impl RobotChecker {
         })
     }
 
+    /// The same checker with the scene's objects where `belief` has them.
+    pub fn believing(mut self, belief: &crate::belief::Belief) -> RobotChecker {
+        if belief.is_exact() {
+            return self;
+        }
+        self.links = self.links.into_iter().map(|(ti, scene)| (ti, belief.apply(scene))).collect();
+        self.held = self.held.map(|(scene, grasp)| (belief.apply(scene), grasp));
+        self
+    }
+
     /// The same checker, also checking `held` (an object and its pose in the fingertip frame)
     /// against the robot's base, though not against the scene.
     pub fn with_held_against_base(mut self, world: &World, held: (ObjectId, Isometry3<f64>)) -> Result<RobotChecker> {

@@ -1,7 +1,6 @@
 //! Grasping by contact: the fingertip poses that put the two fingers on a pair of a nut's
-//! opposite flats or around the wheel's knob, the closing of the fingers until both touch the
-//! object, and the grasp transform (the object's pose in the fingertip frame) measured in the
-//! physics after they close.
+//! opposite flats or around the wheel's knob, and the closing of the fingers until both touch
+//! the object (the caller measures the grasp transform from what it then perceives).
 //!
 //! What holds the object: once both fingers touch it, the same compliant joint as the
 //! demonstrator's hand (`World::youbot_hold`), released when the gripper opens. Finger
@@ -91,9 +90,9 @@ pub fn raised(pose: &Isometry3<f64>, dz: f64) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::from(pose.translation.vector + Vector3::new(0.0, 0.0, dz)), pose.rotation)
 }
 
-/// Closes the fingers on `object`; the grasp transform measured in the physics, or a grasp
-/// failure if a finger closed on nothing or the fingers do not both touch it.
-pub fn close_on(world: &mut World, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
+/// Closes the fingers on `object` and holds it, or a grasp failure if a finger closed on
+/// nothing or the fingers do not both touch it (the fingers' touch sensing).
+pub fn close_on(world: &mut World, object: ObjectId) -> Result<(), Failure> {
     // Close until both fingers touch the object (or stop), then hold them there: squeezing on
     // a 5 g nut tips it in the fingers, and the tilt would be frozen into the hold.
     bot_mut(world)?.set_gripper(0.0);
@@ -123,5 +122,5 @@ pub fn close_on(world: &mut World, object: ObjectId) -> Result<Isometry3<f64>, F
     // squeeze off the nut's centre twists it in the hold's springs (1 N tilted it 4°).
     set_finger_force(world, HOLD_FORCE)?;
     world.step_for(0.05);
-    Ok(world.youbot_tip_pose()?.inverse() * world.object_pose(object))
+    Ok(())
 }

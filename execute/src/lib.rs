@@ -4,6 +4,7 @@
 //! demonstrations' ground truth; it prints nothing and reports progress through callbacks.
 //!
 //! - [`drive`]: moving base, arm and fingers (joint-space moves, tracked paths, transitions).
+//! - [`belief`]: where the robot believes the objects are, from what it perceives.
 //! - [`collision`]: the robot (and what it holds) against the scene, for the planners.
 //! - [`reach`]: inverse kinematics along gripper paths, with the base placed.
 //! - [`grasp`]: grasps of a nut and of the wheel's knob.
@@ -22,6 +23,7 @@
 //! - [`validate`]: the closed-loop check of learned skills, for tests and Python.
 #![warn(missing_docs)]
 
+pub mod belief;
 pub mod collision;
 pub mod drive;
 pub mod episode;

@@ -3,6 +3,7 @@
 //! Unhang along the object path that CBiRRT plans with the learned TSR chain in the live
 //! scene. Each returns the predicate's verdict after a settling time, or a classified failure.
 
+use crate::belief::Belief;
 use crate::collision::RobotChecker;
 use crate::drive::{gripper, reference, set_opening, track_arm, transition};
 use crate::feasibility::{SceneFeasibility, feasibility};
@@ -17,6 +18,7 @@ use slhap_sim::ObjectId;
 use slhap_sim::World;
 use slhap_sim::perception::{Perception, PerceptionParams};
 use slhap_sim::task::{Primitive, PrimitiveCall};
+use std::collections::BTreeMap;
 
 /// Settling time after a primitive, before its predicate is checked (s).
 pub const SETTLE: f64 = 0.5;
@@ -61,10 +63,17 @@ pub struct Execution {
     placed_rest: Option<(Vec<[f64; 5]>, Vec<f64>)>,
     /// What the robot sees of the objects (exact unless set with `with_perception`).
     pub perception: Perception,
+    /// Where the robot believes the objects are, perceived at the start of each primitive: the
+    /// world its planners and collision checks work in.
+    pub belief: Belief,
+    /// The last estimate of each object's pose, for an object occluded when looked at again.
+    memory: BTreeMap<ObjectId, Isometry3<f64>>,
 }
 
-/// Looks averaged into one estimate of an object's pose.
-pub const LOOKS: usize = 5;
+/// Looks averaged into one estimate of an object's pose: a quarter of a second of a 100 Hz
+/// tracker while the robot holds still. Five looks left a nut's and a stud's noise at 0.45 mm
+/// each, and on planner seed 5 two of ten Screws jammed on the stud's tip.
+pub const LOOKS: usize = 25;
 /// Rounds of [`LOOKS`] looks before an unseen object fails the primitive; the robot waits
 /// [`LOOK_WAIT`] between rounds.
 pub const LOOK_ROUNDS: usize = 3;
@@ -85,7 +94,17 @@ impl Execution {
         crate::grasp::set_grip(&mut world)?;
         let perception =
             Perception::new(PerceptionParams::exact(), seed).map_err(|e| Failure::new(FailureClass::Occluded, e.to_string()))?;
-        Ok(Execution { world, held: None, seed, calls: 0, planning: 0.0, placed_rest: None, perception })
+        Ok(Execution {
+            world,
+            held: None,
+            seed,
+            calls: 0,
+            planning: 0.0,
+            placed_rest: None,
+            perception,
+            belief: Belief::exact(),
+            memory: BTreeMap::new(),
+        })
     }
 
     /// This execution deciding from `perception` instead of exact poses.
@@ -99,6 +118,7 @@ impl Execution {
     pub fn seen(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
         for round in 0..LOOK_ROUNDS {
             if let Some(p) = self.perception.estimate(&self.world, object, LOOKS) {
+                self.memory.insert(object, p);
                 return Ok(p);
             }
             if round + 1 < LOOK_ROUNDS {
@@ -109,6 +129,44 @@ impl Execution {
         Err(Failure::new(FailureClass::Occluded, format!("`{name}` not seen in {} looks", LOOKS * LOOK_ROUNDS)))
     }
 
+    /// Looks at every rigid body but the floor and the held object and believes it where it is
+    /// seen ([`LOOKS`] looks), or where it was last seen if it is occluded now; one never seen
+    /// is looked at as [`Execution::seen`] does. Exact perception believes the physics.
+    pub fn believe(&mut self) -> Result<(), Failure> {
+        if self.perception.params == PerceptionParams::exact() {
+            self.belief = Belief::exact();
+            return Ok(());
+        }
+        let held = self.world.held_by_youbot();
+        let mut seen = BTreeMap::new();
+        for (i, o) in self.world.scene().objects.clone().iter().enumerate() {
+            let id = ObjectId(i);
+            if o.parent.is_some() || o.kind == slhap_sim::ObjectKind::Floor || held == Some(id) {
+                continue;
+            }
+            let pose = match self.perception.estimate(&self.world, id, LOOKS) {
+                Some(p) => p,
+                None => match self.memory.get(&id) {
+                    Some(p) => *p,
+                    None => self.seen(id)?,
+                },
+            };
+            self.memory.insert(id, pose);
+            seen.insert(id, pose);
+        }
+        self.belief = Belief::from_seen(&self.world, &seen);
+        Ok(())
+    }
+
+    /// Where `object` is believed to be since [`Execution::believe`] (for the reference of a
+    /// primitive, so that its chain and the scene it is planned in agree), else as seen now.
+    fn believed(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
+        match self.belief.pose(object) {
+            Some(p) => Ok(p),
+            None => self.seen(object),
+        }
+    }
+
     fn next_seed(&mut self) -> u64 {
         self.calls += 1;
         slhap_sim::seed::sequence(self.seed, self.calls)
@@ -116,12 +174,16 @@ impl Execution {
 
     /// The robot, with the held object, against the scene.
     fn checker(&self) -> Result<RobotChecker, Failure> {
-        RobotChecker::new(&self.world, &[], self.held).map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))
+        RobotChecker::new(&self.world, &[], self.held)
+            .map(|c| c.believing(&self.belief))
+            .map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))
     }
 
     /// The robot's links against the scene without `object` (the one a path handles).
     fn links_checker(&self, object: ObjectId) -> Result<RobotChecker, Failure> {
-        RobotChecker::new(&self.world, &[object], None).map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))
+        RobotChecker::new(&self.world, &[object], None)
+            .map(|c| c.believing(&self.belief))
+            .map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))
     }
 
     fn model(&self) -> Result<&slhap_sim::robot::YoubotModel, Failure> {
@@ -214,18 +276,40 @@ impl Execution {
         Ok(path)
     }
 
+    /// Tracks `tips` from where the arm is ([`Execution::continue_path`]); if that is out of
+    /// reach, the path placed with the grasp's descent instead: the measured grasp differs from
+    /// the intended one by a fraction of a millimetre, and the placed path is reachable.
+    fn continue_or_placed(&mut self, tips: &[Isometry3<f64>]) -> Result<(), Failure> {
+        match (self.continue_path(tips), self.placed_rest.take()) {
+            (Ok(_), _) => Ok(()),
+            (Err(e), Some((arm, times))) if e.class == FailureClass::Ik => track_arm(&mut self.world, &arm, &times),
+            (Err(e), _) => Err(e),
+        }
+    }
+
     /// The grasp transform of `object` measured now (the object's pose in the fingertip frame),
     /// for a primitive (`what`) that starts with it in the gripper: measured at the start of each
     /// primitive, since a held object settles in the hold's springs while the robot moves.
     fn held_grasp(&mut self, object: ObjectId, what: &str) -> Result<Isometry3<f64>, Failure> {
         match self.held {
             Some((o, _)) if o == object && self.world.held_by_youbot() == Some(object) => {
-                let g = self.world.youbot_tip_pose()?.inverse() * self.seen(object)?;
+                let g = self.measured_grasp(object)?;
                 self.held = Some((object, g));
                 Ok(g)
             }
             _ => Err(Failure::new(FailureClass::Grasp, format!("{what} starts without the object in the gripper"))),
         }
+    }
+
+    /// The grasp transform of `object` in the fingers as the robot knows it: the fingertip from
+    /// the joints, the object as it is seen, but for its place along the fingers' closing axis
+    /// (the tip's y), which is the fingers' mean: both fingers touch the object's flats or its
+    /// knob, each symmetric about the object's axis (the gripper's geometry, not the task's).
+    fn measured_grasp(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
+        let mut g = self.world.youbot_tip_pose()?.inverse() * self.seen(object)?;
+        let fingers = self.world.youbot().map(|b| b.state().fingers).ok_or_else(|| Failure::new(FailureClass::Contact, "no youBot"))?;
+        g.translation.vector.y = (fingers[0] - fingers[1]) / 2.0;
+        Ok(g)
     }
 
     /// The fingertip pose the controllers aim at now.
@@ -347,7 +431,8 @@ impl Execution {
                     let t0 = path.times[descent - 1];
                     self.placed_rest = Some((path.arm[descent - 1..].to_vec(), path.times[descent - 1..].iter().map(|t| t - t0).collect()));
                     self.world.step_for(0.2);
-                    let measured = close_on(&mut self.world, object)?;
+                    close_on(&mut self.world, object)?;
+                    let measured = self.measured_grasp(object)?;
                     self.held = Some((object, measured));
                     return Ok(measured);
                 }
@@ -398,7 +483,7 @@ impl Execution {
         let t0 = self.world.time();
         self.planning = 0.0;
         self.placed_rest = None;
-        let out = self.run_inner(call, learned, place);
+        let out = self.believe().and_then(|()| self.run_inner(call, learned, place));
         let sim_seconds = self.world.time() - t0;
         let (success, predicate, detail, failure, errors) = match out {
             Ok(o) => (o.holds, o.predicate, o.detail, if o.holds { None } else { Some(FailureClass::Contact) }, o.errors),
@@ -444,7 +529,7 @@ impl Execution {
                     self.grasp_tire(object, TIRE_APPROACH, lift)?;
                 }
                 let tip = self.commanded_tip()?;
-                self.continue_path(&line(&tip, &raised(&tip, lift_by)))?;
+                self.continue_or_placed(&line(&tip, &raised(&tip, lift_by)))?;
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);
                 let lifted = now.translation.z - start.translation.z;
@@ -463,9 +548,11 @@ impl Execution {
                 let inserting = matches!(call.primitive, Primitive::Screw | Primitive::Hang);
                 // One frozen scene for the object serves the seat search and the planner.
                 let t = std::time::Instant::now();
-                let feas = feasibility(&self.world, object).map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
+                let feas = feasibility(&self.world, object)
+                    .map(|f| SceneFeasibility { scene: self.belief.apply(f.scene) })
+                    .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
                 self.planning += t.elapsed().as_secs_f64();
-                let at = self.seen(reference)?;
+                let at = self.believed(reference)?;
                 let l = if inserting { Self::seated_on(&feas, &at, learned)? } else { learned.transformed(&at) };
                 let stud = match &self.world.scene().get(reference).shape {
                     slhap_sim::scene::ShapeSpec::Stud { length, .. } if is_nut => Some((at, *length)),
@@ -514,13 +601,7 @@ impl Execution {
                     end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
-                    match (self.continue_path(&densify(&tips)), self.placed_rest.take()) {
-                        (Ok(_), _) => {}
-                        // The measured grasp differs from the intended one by a fraction of a
-                        // millimetre; the path placed for the intended one is reachable.
-                        (Err(e), Some((arm, times))) if e.class == FailureClass::Ik => track_arm(&mut self.world, &arm, &times)?,
-                        (Err(e), _) => return Err(e),
-                    }
+                    self.continue_or_placed(&densify(&tips))?;
                 }
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);

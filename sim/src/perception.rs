@@ -34,14 +34,14 @@ pub struct PerceptionParams {
 }
 
 impl Default for PerceptionParams {
-    /// The demonstrations' motion-capture noise (1 mm, 0.5° per look), a 0.5 mm and 0.25°
-    /// calibration bias per object, and 5 % of looks occluded.
+    /// The demonstrations' motion-capture noise: 1 mm and 0.5° per look, a calibration bias per
+    /// rigid body of their markers' drift (0.3 mm) and 0.25°; and 5 % of looks occluded.
     fn default() -> Self {
         let mocap = NoiseParams::default();
         Self {
             position_sd: mocap.position_sd,
             rotation_sd: mocap.rotation_sd,
-            bias_sd: 0.0005,
+            bias_sd: mocap.drift_sd,
             bias_rotation_sd: 0.25f64.to_radians(),
             occlusion: 0.05,
         }
@@ -103,6 +103,19 @@ pub struct Perception {
     biases: BTreeMap<usize, Isometry3<f64>>,
 }
 
+/// The rigid body `id` is part of: its outermost parent, or itself.
+pub fn rigid_root(world: &World, id: ObjectId) -> ObjectId {
+    let mut at = id;
+    // Parents go stud, hub, car (the loader checks the kinds), so this ends; the bound guards.
+    for _ in 0..world.scene().objects.len() {
+        match world.scene().get(at).parent {
+            Some(p) => at = p,
+            None => break,
+        }
+    }
+    at
+}
+
 fn gauss3(rng: &mut ChaCha8Rng, sd: f64) -> Vector3<f64> {
     match Normal::new(0.0, sd) {
         Ok(n) if sd > 0.0 => Vector3::new(n.sample(rng), n.sample(rng), n.sample(rng)),
@@ -133,17 +146,21 @@ impl Perception {
     }
 
     /// One look at object `id`: its pose with its bias and this look's noise, or `None` when
-    /// the look does not see it.
+    /// the look does not see it. A part (a hub's stud) is seen as its rigid body is, the way a
+    /// motion-capture system tracks the markers on the body and reports its parts through the
+    /// body's model: the look and the bias are the root's, the part keeps its place on it.
     pub fn look(&mut self, world: &World, id: ObjectId) -> Option<Isometry3<f64>> {
         if self.params.occlusion > 0.0 && self.rng.random::<f64>() < self.params.occlusion {
             return None;
         }
-        let bias = self.bias(id);
+        let root = rigid_root(world, id);
+        let bias = self.bias(root);
         let noise = perturbation(&mut self.rng, self.params.position_sd, self.params.rotation_sd);
-        let truth = world.object_pose(id);
+        let truth = world.object_pose(root);
         // Position errors in the world frame; rotation errors about the object's own origin.
         let t = truth.translation.vector + bias.translation.vector + noise.translation.vector;
-        Some(Isometry3::from_parts(Translation3::from(t), noise.rotation * bias.rotation * truth.rotation))
+        let seen = Isometry3::from_parts(Translation3::from(t), noise.rotation * bias.rotation * truth.rotation);
+        Some(if root == id { seen } else { seen * (truth.inverse() * world.object_pose(id)) })
     }
 
     /// The mean of the looks that see `id` out of `looks` looks (positions averaged, rotations
@@ -196,6 +213,15 @@ mod tests {
         assert_eq!(a.look(&w, nut), b.look(&w, nut));
         let mut exact = Perception::new(PerceptionParams::exact(), 7).unwrap();
         assert_eq!(exact.estimate(&w, nut, 3), Some(truth));
+        // A stud is seen through its hub: the hub's bias, its own place on the hub.
+        let (hub, stud) = (w.id("right hub").unwrap(), w.id("right hub stud 1").unwrap());
+        assert_eq!(rigid_root(&w, stud), hub);
+        let biased = PerceptionParams { position_sd: 0.0, rotation_sd: 0.0, occlusion: 0.0, ..PerceptionParams::default() };
+        let mut b = Perception::new(biased, 3).unwrap();
+        let (h, s) = (b.look(&w, hub).unwrap(), b.look(&w, stud).unwrap());
+        let on_hub = w.object_pose(hub).inverse() * w.object_pose(stud);
+        assert!(((h * on_hub).translation.vector - s.translation.vector).norm() < 1e-12);
+        assert!((h.translation.vector - w.object_pose(hub).translation.vector).norm() > 0.0);
         // Bad parameters are refused with the field named.
         let bad = PerceptionParams { occlusion: 1.0, ..PerceptionParams::default() };
         assert!(Perception::new(bad, 0).unwrap_err().to_string().contains("perception occlusion"));

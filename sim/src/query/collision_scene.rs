@@ -6,7 +6,7 @@
 //! touching the world.
 
 use crate::geometry::ColliderPart;
-use crate::units::{len_from_world, len_to_world, pose_to_world};
+use crate::units::{len_from_world, len_to_world, pose_from_world, pose_to_world};
 use crate::world::Owner;
 use nalgebra::{Isometry3, UnitQuaternion};
 use rapier3d::math::{Pose, Vector};
@@ -88,6 +88,25 @@ impl CollisionScene {
             })
             .fold(0.0f32, f32::max);
         CollisionScene { obstacles: pieces, bvh, moving: mv, moving_radius, tolerance }
+    }
+
+    /// The same scene with each obstacle moved by `delta(owner)` (a world-frame transform in
+    /// metres, applied on the left of its pose) where that gives one: the obstacles where the
+    /// robot believes them to be, their shapes unchanged.
+    pub fn moved(&self, delta: impl Fn(Owner) -> Option<Isometry3<f64>>) -> CollisionScene {
+        let mut out = self.clone();
+        let mut any = false;
+        for o in &mut out.obstacles {
+            if let Some(d) = delta(o.owner) {
+                o.pose = pose_to_world(&(d * pose_from_world(&o.pose)));
+                any = true;
+            }
+        }
+        if any {
+            let aabbs: Vec<Aabb> = out.obstacles.iter().map(|o| o.shape.compute_aabb(&o.pose)).collect();
+            out.bvh = Bvh::from_leaves(BvhBuildStrategy::Binned, &aabbs);
+        }
+        out
     }
 
     /// Number of convex obstacle pieces.
