@@ -15,7 +15,7 @@ use std::path::{Path, PathBuf};
 /// Trials per cell of the pipeline's Table 1 (`slhap plan-bench` runs 50).
 const PIPELINE_TRIALS: usize = 5;
 /// Perturbed scenes the pipeline executes the nut primitives in, besides the default one.
-const PIPELINE_PERTURBED: usize = 3;
+const PIPELINE_PERTURBED: usize = 9;
 /// Time limit per trial of the pipeline's Table 1 (s).
 const PIPELINE_TIME_LIMIT: f64 = 2.0;
 
@@ -270,8 +270,8 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let t = std::time::Instant::now();
     let skills = slhap_execute::scenario::skills_of(&cases, &learned);
     let bar = crate::progress::Bar::new(progress);
-    let exact = slhap_sim::perception::PerceptionParams::exact();
-    let runs = slhap_execute::validate::run_scenes(&scene, &skills, PIPELINE_PERTURBED + 1, seed, &exact, &|p| bar.report(p))?;
+    let perception = slhap_sim::perception::PerceptionParams::default();
+    let runs = slhap_execute::validate::run_scenes(&scene, &skills, PIPELINE_PERTURBED + 1, seed, &perception, &|p| bar.report(p))?;
     drop(bar);
     let execution = slhap_execute::validate::summarise(&runs);
     // The learned command "add three nuts to the right hub" (taught in the
@@ -287,15 +287,20 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
         "add three nuts",
         &["right hub".to_string()],
         &skills,
-        seed,
-        Some(&episode),
+        &slhap_execute::tasks::RunOptions { seed, perception, record: Some(&episode) },
     )?;
     recordings.push(rel(&episode));
     // The plan main1 as the hierarchy learned above expands it, every primitive with the skills
     // learned above, recorded as an episode too.
     let main1_episode = exec_dir.join("main1.mcap");
-    let main1_run =
-        slhap_execute::tasks::run_learned_plan(&scene, &session.htn, &main1_catalog, "main1", &skills, seed, Some(&main1_episode))?;
+    let main1_run = slhap_execute::tasks::run_learned_plan(
+        &scene,
+        &session.htn,
+        &main1_catalog,
+        "main1",
+        &skills,
+        &slhap_execute::tasks::RunOptions { seed, perception, record: Some(&main1_episode) },
+    )?;
     recordings.push(rel(&main1_episode));
     stages.push(("execution".into(), t.elapsed().as_secs_f64()));
     sections.push(

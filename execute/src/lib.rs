@@ -13,6 +13,7 @@
 //! - [`planning`]: planning an object's path with a learned TSR chain, as in Table 1.
 //! - [`table1`]: Table 1 of seed 000, the planner variants over seeded trials.
 //! - [`skill`]: skills learned from identified demonstrations (TSR chains).
+//! - [`passage`]: the passage of a learned insertion or removal, read off its TSR chain.
 //! - [`primitives`]: executing one primitive and its verdict ([`verdict`]).
 //! - [`scenario`]: episodes in a scene and its perturbations.
 //! - [`initial_state`]: the check that a scene starts as its file says.
@@ -34,6 +35,7 @@ pub mod grasp;
 pub mod held_start;
 pub mod initial_state;
 pub mod moves;
+pub mod passage;
 pub mod planning;
 pub mod primitives;
 pub mod reach;

@@ -8,6 +8,7 @@ use crate::collision::RobotChecker;
 use crate::drive::{gripper, reference, set_opening, track_arm, transition};
 use crate::feasibility::{SceneFeasibility, feasibility};
 use crate::grasp::{APPROACH, close_on, heading, knob_grasps, nut_grasps, raised};
+use crate::passage::{Passage, clear_height};
 use crate::planning::{ROTATION_WEIGHT, space_for, step_for};
 use crate::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
 use crate::verdict::{Failure, FailureClass, PrimitiveResult};
@@ -165,6 +166,24 @@ impl Execution {
             Some(p) => Ok(p),
             None => self.seen(object),
         }
+    }
+
+    /// `object` as seen now, pushed out of what it is in in the believed scene (at most
+    /// [`MAX_START_PUSH`]): a nut resting on the hung wheel, each seen with its own error, is
+    /// seen a fraction of a millimetre into it, and the grasp would be planned that much low.
+    fn seen_resting(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
+        let pose = self.seen(object)?;
+        if self.belief.is_exact() {
+            return Ok(pose);
+        }
+        free_start(&self.believed_feasibility(object)?, &pose, "the seen pose")
+    }
+
+    /// The moving `object` against the scene without the robot, as the robot believes it.
+    fn believed_feasibility(&self, object: ObjectId) -> Result<SceneFeasibility, Failure> {
+        feasibility(&self.world, object)
+            .map(|f| SceneFeasibility { scene: self.belief.apply(f.scene) })
+            .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))
     }
 
     fn next_seed(&mut self) -> u64 {
@@ -341,7 +360,7 @@ impl Execution {
     /// not move between them. Returns the grasp transform measured after closing.
     fn grasp_nut(&mut self, nut: ObjectId, after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>) -> Result<Isometry3<f64>, Failure> {
         self.grasp_retrying(APPROACH, |me| {
-            let pose = me.seen(nut)?;
+            let pose = me.seen_resting(nut)?;
             let grasps = nut_grasps(&pose, heading(&me.commanded_tip()?));
             me.grasp_object(nut, &pose, grasps, true, APPROACH, &after)
         })
@@ -377,7 +396,7 @@ impl Execution {
             _ => return Err(Failure::new(FailureClass::Grasp, "not a wheel")),
         };
         self.grasp_retrying(approach, |me| {
-            let pose = me.seen(tire)?;
+            let pose = me.seen_resting(tire)?;
             let grasps = knob_grasps(&pose, &spec, heading(&me.commanded_tip()?));
             me.grasp_object(tire, &pose, grasps, false, approach, &after)
         })
@@ -462,18 +481,23 @@ impl Execution {
         }
     }
 
-    /// The insertion chain `learned` (in the reference's frame) mapped onto the reference at
-    /// `at`, raised along the reference's axis as far as its goal is in something that was not
-    /// there in the demonstration (`feas`: the moving object against this world): a nut screwed
-    /// on where the demonstrated nut went onto a bare stud seats on the hung wheel, 1–30 mm
-    /// higher.
-    fn seated_on(feas: &SceneFeasibility, at: &Isometry3<f64>, learned: &LearnedTsr) -> Result<LearnedTsr, Failure> {
+    /// The insertion chain `mapped` (mapped onto the believed reference), raised out along its
+    /// learned passage as far as its goal is in something that was not there in the
+    /// demonstration (`feas`: the moving object against the believed world): a nut screwed on
+    /// where the demonstrated nut went onto a bare stud seats on the hung wheel, 1–30 mm higher.
+    fn seated_on(feas: &SceneFeasibility, mapped: &LearnedTsr, passage: Option<&Passage>) -> Result<LearnedTsr, Failure> {
         use slhap_learning::tsr::feasibility::Feasibility as _;
-        let raised = |dz: f64| at * Translation3::new(0.0, 0.0, dz);
-        (0..=SEAT_STEPS)
+        if feas.pose_free(&mapped.goal) {
+            return Ok(mapped.clone());
+        }
+        let p = passage.ok_or_else(|| {
+            Failure::new(FailureClass::PlanningTimeOut, "the learned goal is in collision, and its chain has no passage to raise it along")
+        })?;
+        let raised = |d: f64| Isometry3::from_parts(Translation3::from(p.out.into_inner() * d), nalgebra::UnitQuaternion::identity());
+        (1..=SEAT_STEPS)
             .map(|k| k as f64 * SEAT_STEP)
-            .find(|dz| feas.pose_free(&(raised(*dz) * learned.goal)))
-            .map(|dz| learned.transformed(&raised(if dz > 0.0 { dz + SEAT_STEP } else { 0.0 })))
+            .find(|d| feas.pose_free(&(raised(*d) * mapped.goal)))
+            .map(|d| mapped.transformed(&raised(d + SEAT_STEP)))
             .ok_or_else(|| Failure::new(FailureClass::PlanningTimeOut, "the learned goal is in collision, and stays so raised 30 mm"))
     }
 
@@ -548,19 +572,31 @@ impl Execution {
                 let inserting = matches!(call.primitive, Primitive::Screw | Primitive::Hang);
                 // One frozen scene for the object serves the seat search and the planner.
                 let t = std::time::Instant::now();
-                let feas = feasibility(&self.world, object)
-                    .map(|f| SceneFeasibility { scene: self.belief.apply(f.scene) })
-                    .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
+                let feas = self.believed_feasibility(object)?;
                 self.planning += t.elapsed().as_secs_f64();
                 let at = self.believed(reference)?;
-                let l = if inserting { Self::seated_on(&feas, &at, learned)? } else { learned.transformed(&at) };
-                let stud = match &self.world.scene().get(reference).shape {
-                    slhap_sim::scene::ShapeSpec::Stud { length, .. } if is_nut => Some((at, *length)),
+                let mapped = learned.transformed(&at);
+                let passage = Passage::of(&mapped, inserting);
+                let mut l = if inserting { Self::seated_on(&feas, &mapped, passage.as_ref())? } else { mapped };
+                l.start = free_start(&feas, &l.start, "the learned start")?;
+                // A removal whose demonstration ends in its passage goes on out along its axis
+                // until the nut has room, as learning tells room, in the believed scene.
+                let clear = match &passage {
+                    Some(p) if is_nut && !inserting && !p.open => {
+                        let seed = self.next_seed();
+                        let h = clear_height(&feas, p, &p.mouth, seed).ok_or_else(|| {
+                            Failure::new(
+                                FailureClass::PlanningTimeOut,
+                                "the learned removal ends in its passage, with no room within 10 cm",
+                            )
+                        })?;
+                        Some(p.length() + h)
+                    }
                     _ => None,
                 };
-                let dense_path = |planned: &[Isometry3<f64>]| match &stud {
-                    Some((pose, length)) => densify(&along_axis(planned, pose, *length, inserting)),
-                    None => densify(planned),
+                let dense_path = |planned: &[Isometry3<f64>]| match &passage {
+                    Some(p) if is_nut => densify(&along_axis(planned, p, clear, inserting)),
+                    _ => densify(planned),
                 };
                 // A nut's path starts at the demonstrated pose above the stud; a wheel's top
                 // part is left to the transition (see [`REACH_TOP`]).
@@ -644,6 +680,24 @@ impl Execution {
     }
 }
 
+/// How far a planning start in collision in the believed scene may be pushed out of it (m):
+/// perception puts two bodies that touch (a nut on the hung wheel) up to a millimetre or two
+/// into each other.
+pub const MAX_START_PUSH: f64 = 0.003;
+
+/// `start` (`what`, for the error), or the nearest pose out of what it is in in the believed
+/// scene `feas` if that is at most [`MAX_START_PUSH`] away.
+fn free_start(feas: &SceneFeasibility, start: &Isometry3<f64>, what: &str) -> Result<Isometry3<f64>, Failure> {
+    let Some(hit) = feas.scene.collision(start) else { return Ok(*start) };
+    match feas.scene.push_out(start) {
+        Some(q) if (q.translation.vector - start.translation.vector).norm() <= MAX_START_PUSH => Ok(q),
+        _ => Err(Failure::new(
+            FailureClass::PlanningTimeOut,
+            format!("{what} is {:.2} mm in the believed scene and cannot be pushed out within 3 mm", hit.depth * 1e3),
+        )),
+    }
+}
+
 /// Steps of [`Execution::seated_on`]'s search up the reference's axis (m), and their number.
 pub const SEAT_STEP: f64 = 0.0005;
 /// See [`SEAT_STEP`]: 30 mm.
@@ -706,28 +760,23 @@ fn within_reach<'a>(objects: &'a [Isometry3<f64>], grasp: &Isometry3<f64>) -> &'
     }
 }
 
-/// Height above a stud's tip below which a nut path is kept as planned (m).
-pub const ENTRY: f64 = 0.003;
-
-/// A nut path (`inserting`: onto the stud at `stud` with `length` out of the flange; else off
-/// it) with its free part above the stud's tip replaced by a straight line along the stud's
-/// axis, [`APPROACH`] long, from where the path enters the tip (or to where it leaves it): CBiRRT
-/// plans the nut alone, and up there its path wanders where the fingers around the nut hit
-/// what stands beside the stud (a hung wheel's ring, 2–6 mm from them). The part through
-/// the passage is kept as planned but for the nut's free turn about its axis, held at one
-/// value. A removal that ends on the stud goes on up its axis to [`APPROACH`] above the tip;
-/// an insertion that never rises above the tip is kept whole.
-fn along_axis(path: &[Isometry3<f64>], stud: &Isometry3<f64>, length: f64, inserting: bool) -> Vec<Isometry3<f64>> {
+/// A nut path (`inserting`: into `passage`; else out of it) with its free part beyond the
+/// passage's learned mouth replaced by a straight line along the passage's axis, [`APPROACH`]
+/// long, from where the path enters the mouth (or to where it leaves it): CBiRRT plans the nut
+/// alone, and out there its path wanders where the fingers around the nut hit what stands
+/// beside the stud (a hung wheel's ring, 2–6 mm from them). The part through the passage is
+/// kept as planned but for the nut's free turn about its axis, held at one value. A removal
+/// whose demonstration ends in the passage goes on out along the axis to `clear` (the height
+/// where the nut has room again) and [`APPROACH`] beyond; an insertion that starts inside the
+/// passage is kept whole.
+fn along_axis(path: &[Isometry3<f64>], passage: &Passage, clear: Option<f64>, inserting: bool) -> Vec<Isometry3<f64>> {
     let mut p: Vec<Isometry3<f64>> = path.to_vec();
     if !inserting {
         p.reverse();
     }
-    let height = |o: &Isometry3<f64>| (stud.inverse() * o).translation.z;
-    let (first_on, rise) = match p.iter().rposition(|o| height(o) > length + ENTRY) {
-        Some(k) if k + 1 < p.len() => (k + 1, APPROACH),
-        // A removal whose path ends on the stud (the demonstrated interval it was learned from
-        // ends before the nut left the stud): the nut goes on up the axis until it is clear.
-        None if !inserting && !p.is_empty() => (0, length + ENTRY + APPROACH - height(&p[0])),
+    let (first_on, rise) = match (p.iter().rposition(|o| passage.height(o) > passage.length()), clear) {
+        (Some(k), _) if k + 1 < p.len() && passage.open => (k + 1, APPROACH),
+        (_, Some(h)) if !inserting && !p.is_empty() => (0, (h + APPROACH - passage.height(&p[0])).max(APPROACH)),
         _ => return path.to_vec(),
     };
     // The nut's turn about its axis is free on the round post, and CBiRRT lets it wander; one
@@ -738,7 +787,7 @@ fn along_axis(path: &[Isometry3<f64>], stud: &Isometry3<f64>, length: f64, inser
         Isometry3::from_parts(o.translation, tilt * nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw))
     };
     let entry = untwisted(&p[first_on]);
-    let top = Isometry3::from_parts(Translation3::from(entry.translation.vector + stud.rotation * (Vector3::z() * rise)), entry.rotation);
+    let top = Isometry3::from_parts(Translation3::from(entry.translation.vector + passage.out.into_inner() * rise), entry.rotation);
     let mut out = vec![top];
     out.extend(p[first_on..].iter().map(untwisted));
     if !inserting {
@@ -778,23 +827,28 @@ mod tests {
 
     #[test]
     fn along_axis_straightens_the_free_part_and_finishes_a_removal_cut_short() {
-        let (stud, length) = (Isometry3::translation(0.1, 0.2, 0.3), 0.045);
+        let stud = Isometry3::translation(0.1, 0.2, 0.3);
         let on = |z: f64| stud * at(z);
-        // An insertion: the wandering part above the tip becomes one line along the axis.
+        // A passage learned 48 mm long up the stud's axis.
+        let up = nalgebra::Unit::new_normalize(Vector3::z());
+        let passage = Passage { deep: on(0.0), mouth: on(0.048), open: true, out: up };
+        // An insertion: the wandering part beyond the mouth becomes one line along the axis.
         let wander = Isometry3::translation(0.03, 0.0, 0.0) * on(0.09);
         let path = [wander, on(0.05), on(0.04), on(0.0)];
-        let out = along_axis(&path, &stud, length, true);
+        let out = along_axis(&path, &passage, None, true);
         assert_eq!(out.len(), 3);
         let top = stud.inverse() * out[0];
         assert!(top.translation.vector.xy().norm() < 1e-12, "{top:?}");
         assert!((top.translation.z - (0.04 + APPROACH)).abs() < 1e-12, "{top:?}");
-        // A removal that ends 30 mm up the 45 mm stud goes on up to APPROACH above the tip.
-        let out = along_axis(&[on(0.0), on(0.01), on(0.03)], &stud, length, false);
+        // A removal whose demonstration ended 30 mm up goes on to where it has room (49 mm)
+        // and APPROACH beyond.
+        let cut = Passage { mouth: on(0.03), open: false, ..passage };
+        let out = along_axis(&[on(0.0), on(0.01), on(0.03)], &cut, Some(0.049), false);
         assert_eq!(out.len(), 4);
         let end = stud.inverse() * out[3];
-        assert!((end.translation.z - (length + ENTRY + APPROACH)).abs() < 1e-12, "{end:?}");
-        // An insertion that starts on the stud is kept whole.
+        assert!((end.translation.z - (0.049 + APPROACH)).abs() < 1e-12, "{end:?}");
+        // An insertion that starts inside the passage is kept whole.
         let kept = [on(0.03), on(0.0)];
-        assert_eq!(along_axis(&kept, &stud, length, true), kept.to_vec());
+        assert_eq!(along_axis(&kept, &passage, None, true), kept.to_vec());
     }
 }

@@ -12,6 +12,7 @@ use crate::scenario::{Sequence, Skill};
 use crate::verdict::PrimitiveResult;
 use serde::Serialize;
 use slhap_learning::hierarchy::{Dialogue, Expansion, Htn, ObjectCatalog, Reply, TaskRef, bind_by_kind, expand, scene_state};
+use slhap_sim::perception::PerceptionParams;
 use slhap_sim::task::PrimitiveCall;
 use slhap_sim::{ObjectKind, Scene};
 
@@ -74,8 +75,20 @@ pub fn teach_add_three_nuts(scene: &Scene) -> Result<(Htn, ObjectCatalog)> {
     Ok((d.learner().htn().clone(), catalog))
 }
 
+/// How one execution of a command or plan runs: its planner and sensor seed, what the robot
+/// perceives, and the episode file it is recorded to, if any.
+#[derive(Debug, Clone, Copy)]
+pub struct RunOptions<'a> {
+    /// Seed of the planners and of the sensor's noise and biases.
+    pub seed: u64,
+    /// The robot's perception.
+    pub perception: PerceptionParams,
+    /// The episode MCAP file to record to.
+    pub record: Option<&'a std::path::Path>,
+}
+
 /// Executes the learned task `task` on `objects` (bound by kind, e.g. the hub) in a fresh world
-/// of `scene` with the learned `skills`, planner seed `seed`; recorded to `record` if given.
+/// of `scene` with the learned `skills`, as `run` says.
 pub fn run_command(
     scene: &Scene,
     htn: &Htn,
@@ -83,8 +96,7 @@ pub fn run_command(
     task: &str,
     objects: &[String],
     skills: &[Skill],
-    seed: u64,
-    record: Option<&std::path::Path>,
+    run: &RunOptions,
 ) -> Result<CommandRun> {
     let t0 = std::time::Instant::now();
     let state = scene_state(scene, catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
@@ -92,7 +104,7 @@ pub fn run_command(
     let args = bind_by_kind(htn, catalog, &task_ref, objects).context_with(|| format!("`{task}` on {objects:?}"))?;
     let ex = expand(htn, catalog, &state, &task_ref, &args).context_with(|| format!("`{task}` on {objects:?}"))?;
     let command = format!("{task} ({})", objects.join(", "));
-    run_expansions(scene, &command, &[ex], objects, skills, seed, record, t0)
+    run_expansions(scene, &command, &[ex], objects, skills, run, t0)
 }
 
 /// The task instances an HTN learned from a demonstration holds (its roots), each expanded in
@@ -112,20 +124,18 @@ pub fn expand_roots(scene: &Scene, htn: &Htn, catalog: &ObjectCatalog) -> Result
 }
 
 /// Executes the learned plan of `htn` (its roots, see [`expand_roots`]) named `plan` in a
-/// fresh world of `scene` with the learned `skills`, planner seed `seed`; recorded to `record`
-/// if given.
+/// fresh world of `scene` with the learned `skills`, as `run` says.
 pub fn run_learned_plan(
     scene: &Scene,
     htn: &Htn,
     catalog: &ObjectCatalog,
     plan: &str,
     skills: &[Skill],
-    seed: u64,
-    record: Option<&std::path::Path>,
+    run: &RunOptions,
 ) -> Result<CommandRun> {
     let t0 = std::time::Instant::now();
     let expansions = expand_roots(scene, htn, catalog)?;
-    run_expansions(scene, plan, &expansions, &[], skills, seed, record, t0)
+    run_expansions(scene, plan, &expansions, &[], skills, run, t0)
 }
 
 /// Executes `expansions` in order in a fresh world of `scene` as `command`, narrating each task
@@ -137,18 +147,17 @@ fn run_expansions(
     expansions: &[Expansion],
     hubs: &[String],
     skills: &[Skill],
-    seed: u64,
-    record: Option<&std::path::Path>,
+    run: &RunOptions,
     t0: std::time::Instant,
 ) -> Result<CommandRun> {
+    let (seed, record) = (run.seed, run.record);
     let calls: Vec<PrimitiveCall> = expansions.iter().flat_map(|e| e.calls.iter().cloned()).collect();
     let mut world = slhap_sim::World::new(scene)?;
     let mut recording = match record {
         Some(p) => Some(ExecutionRecording::start(p, &mut world, command, &calls, seed)?),
         None => None,
     };
-    // The command and main1 still decide from exact poses (issue 18 item 3 covers the scenes' episodes so far).
-    let mut seq = Sequence::new(world, skills, seed, &slhap_sim::perception::PerceptionParams::exact())?;
+    let mut seq = Sequence::new(world, skills, seed, &run.perception)?;
     let mut calls = calls.iter().peekable();
     let mut narration = Vec::new();
     for ev in expansions.iter().flat_map(|e| &e.events) {

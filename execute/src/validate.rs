@@ -10,7 +10,7 @@
 use crate::error::{Context as _, Result};
 use crate::scenario::{Episode, SceneRun, Skill, learn_skills, perturbation, run_episode};
 use crate::skill::{Source, TSR_PRIMITIVES, cases};
-use crate::tasks::{CommandRun, run_command, run_learned_plan, teach_add_three_nuts};
+use crate::tasks::{CommandRun, RunOptions, run_command, run_learned_plan, teach_add_three_nuts};
 use crate::verdict::FailureClass;
 use crate::wilson::Wilson;
 use rayon::prelude::*;
@@ -65,6 +65,29 @@ pub struct LearnedSkill {
     pub source: String,
     /// Wall time of the learning (s).
     pub seconds: f64,
+    /// Its learned passage, which the executor straightens nut paths along: its length (mm),
+    /// whether the demonstration shows the way out of it, and its axis in the reference frame.
+    pub passage: Option<PassageSummary>,
+}
+
+/// A learned passage as the report lists it.
+#[derive(Debug, Clone, Serialize)]
+pub struct PassageSummary {
+    /// From the inner end to the mouth (mm).
+    pub length_mm: f64,
+    /// Whether the demonstration leaves (or enters) it at the mouth.
+    pub open: bool,
+    /// Unit axis out of it, in the reference object's frame.
+    pub axis: [f64; 3],
+}
+
+impl PassageSummary {
+    /// The passage of `skill`, if its chain has one.
+    pub fn of(skill: &Skill) -> Option<PassageSummary> {
+        let inserting = matches!(skill.call.primitive, Primitive::Screw | Primitive::Hang);
+        let p = crate::passage::Passage::of(&skill.tsr, inserting)?;
+        Some(PassageSummary { length_mm: p.length() * 1e3, open: p.open, axis: [p.out.x, p.out.y, p.out.z] })
+    }
 }
 
 /// Successes and failure classes of one primitive over all scenes.
@@ -223,7 +246,8 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     };
     let learning_seconds = t.elapsed().as_secs_f64();
     let scenes = spec.perturb + 1;
-    let runs = run_scenes(scene, &skills, scenes, spec.seed, &spec.perception.unwrap_or_else(PerceptionParams::exact), progress)?;
+    let perception = spec.perception.unwrap_or_else(PerceptionParams::exact);
+    let runs = run_scenes(scene, &skills, scenes, spec.seed, &perception, progress)?;
     let summary = summarise(&runs);
     let file = |name: &str, seed: u64| spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));
     let commands: Vec<CommandRun> = if spec.command > 0 {
@@ -233,7 +257,9 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
             .into_par_iter()
             .map(|k| {
                 let seed = spec.seed.wrapping_add(k as u64);
-                run_command(scene, &htn, &catalog, "add three nuts", &hub, &skills, seed, file("add_three_nuts", seed).as_deref())
+                let path = file("add_three_nuts", seed);
+                let run = RunOptions { seed, perception, record: path.as_deref() };
+                run_command(scene, &htn, &catalog, "add three nuts", &hub, &skills, &run)
             })
             .collect::<Result<_>>()?
     } else {
@@ -244,7 +270,8 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
             .into_par_iter()
             .map(|k| {
                 let seed = spec.seed.wrapping_add(k as u64);
-                run_learned_plan(scene, htn, catalog, "main1", &skills, seed, file("main1", seed).as_deref())
+                let path = file("main1", seed);
+                run_learned_plan(scene, htn, catalog, "main1", &skills, &RunOptions { seed, perception, record: path.as_deref() })
             })
             .collect::<Result<_>>()?,
         None => Vec::new(),
@@ -253,7 +280,15 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
         scene: scene.name.clone(),
         seed: spec.seed,
         scenes,
-        learned: skills.iter().map(|s| LearnedSkill { call: s.call.to_string(), source: s.source.clone(), seconds: s.seconds }).collect(),
+        learned: skills
+            .iter()
+            .map(|s| LearnedSkill {
+                call: s.call.to_string(),
+                source: s.source.clone(),
+                seconds: s.seconds,
+                passage: PassageSummary::of(s),
+            })
+            .collect(),
         learning_seconds,
         summary,
         runs,

@@ -41,10 +41,11 @@ pub struct ValidateArgs {
     /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
     #[arg(long)]
     record: Option<std::path::PathBuf>,
-    /// Perception noise of the scenes' episodes, as a multiple of the default (1: the
-    /// demonstrations' 1 mm / 0.5° mocap noise per look, a 0.5 mm / 0.25° bias per object, 5 %
-    /// of looks occluded; 0: exact poses, the default for now). The verdicts stay the physics'.
-    #[arg(long, value_name = "K", default_value_t = 0.0)]
+    /// Perception noise of every execution, as a multiple of the default (1: the demonstrations'
+    /// 1 mm / 0.5° mocap noise per look, their 0.3 mm marker drift and 0.25° as a bias per rigid
+    /// body, 5 % of looks occluded; 0: exact poses). The robot plans in the scene as it
+    /// perceives it; the verdicts stay the physics'.
+    #[arg(long, value_name = "K", default_value_t = 1.0)]
     perception: f64,
     /// Print JSON.
     #[arg(long)]
@@ -99,7 +100,18 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     let (n, runs, summary, plans, commands) = (report.scenes, &report.runs, &report.summary, &report.main1, &report.commands);
     println!("learned from identified demonstrations in {:.1} s:", report.learning_seconds);
     for s in &report.learned {
-        println!("  {} from {}", s.call, s.source);
+        let passage = match &s.passage {
+            Some(p) => format!(
+                "passage {:.1} mm{} along ({:+.3}, {:+.3}, {:+.3})",
+                p.length_mm,
+                if p.open { "" } else { ", demonstration ends in it" },
+                p.axis[0],
+                p.axis[1],
+                p.axis[2]
+            ),
+            None => "no passage".to_string(),
+        };
+        println!("  {} from {}: {passage}", s.call, s.source);
     }
     println!("executed in {} scene(s) of {} (scene 0 unperturbed), seed {}:", n, scene.name, a.seed);
     for r in runs {
