@@ -48,7 +48,7 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     assert!(out_dir.join("execution/main1.mcap").exists());
     assert!(v["main1"]["recorded_states"].as_u64().unwrap() > 100, "{}", v["main1"]["recorded_states"]);
     let runs = v["execution_runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 4);
+    assert_eq!(runs.len(), 10);
     for s in v["execution"].as_array().unwrap() {
         let (ok, n) = (s["successes"].as_u64().unwrap(), s["scheduled"].as_u64().unwrap());
         assert!(n >= 1 && ok * 4 >= n * 3, "{}: {ok}/{n}", s["primitive"]);
@@ -57,6 +57,8 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     // The page: every figure it shows and every recording it links exists, each SVG parses
     // as XML with an <svg> root and each PNG decodes to a non-empty image.
     let page = std::fs::read_to_string(out_dir.join("index.html")).expect("index.html");
+    // The per-primitive table of the 10 scenes, with each rate's 95 % Wilson interval.
+    assert!(page.contains("95 % Wilson interval") && page.contains("PutDownTire"), "the page has no per-primitive table");
     let figures = v["figures"].as_array().unwrap();
     let names: Vec<&str> = figures.iter().map(|f| f["file"].as_str().unwrap()).collect();
     for expected in [

@@ -557,7 +557,7 @@ fn read_episode<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
 /// `scene` (a file, `builtin:<name>`, or the default mockup) and its perturbations; the report
 /// as JSON. The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (paths, scene=None, user=None, perturb=0, seed=0, command=0, main1=0, record=None, source="identified"))]
+#[pyo3(signature = (paths, scene=None, user=None, perturb=0, seed=0, command=0, main1=0, record=None, source="identified", perception=1.0))]
 #[allow(clippy::too_many_arguments)]
 fn validate_json(
     py: Python<'_>,
@@ -570,6 +570,7 @@ fn validate_json(
     main1: usize,
     record: Option<PathBuf>,
     source: &str,
+    perception: f64,
 ) -> PyResult<String> {
     use slhap_execute::skill::Source;
     use slhap_execute::validate::{ValidateSpec, default_user, validate};
@@ -586,7 +587,9 @@ fn validate_json(
         Some(path) => slhap_sim::Scene::load(std::path::Path::new(path)),
     }
     .map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
-    let spec = ValidateSpec { source: Some(source), perturb, seed, command, main1, record, perception: None };
+    let perception = slhap_sim::perception::PerceptionParams::multiple(perception)
+        .map_err(|e| PyValueError::new_err(format!("perception={perception}: {e}")))?;
+    let spec = ValidateSpec { source: Some(source), perturb, seed, command, main1, record, perception };
     let run = || -> Result<String, String> {
         let users = if paths.is_empty() {
             vec![default_user(1).map_err(|e| e.to_string())?]

@@ -36,7 +36,7 @@ pub const EPISODE_ORDER: [Primitive; 8] = [
 ];
 
 /// What to run besides the unperturbed scene.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct ValidateSpec {
     /// Where the skills' demonstrated intervals come from.
     pub source: Option<Source>,
@@ -52,8 +52,17 @@ pub struct ValidateSpec {
     /// A folder to record the command's and main1's executions in
     /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
     pub record: Option<PathBuf>,
-    /// What the robot sees of the objects in the scenes' episodes; `None`: exact poses.
-    pub perception: Option<PerceptionParams>,
+    /// What the robot sees of the objects in every execution (default: the demonstrations'
+    /// motion-capture noise, `PerceptionParams::default()`; `PerceptionParams::exact()` for none).
+    pub perception: PerceptionParams,
+}
+
+impl Default for ValidateSpec {
+    /// The identified intervals, the scene alone, seed 0, no command or main1, nothing recorded,
+    /// the default perception.
+    fn default() -> Self {
+        ValidateSpec { source: None, perturb: 0, seed: 0, command: 0, main1: 0, record: None, perception: PerceptionParams::default() }
+    }
 }
 
 /// A skill as the report lists it.
@@ -246,7 +255,7 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     };
     let learning_seconds = t.elapsed().as_secs_f64();
     let scenes = spec.perturb + 1;
-    let perception = spec.perception.unwrap_or_else(PerceptionParams::exact);
+    let perception = spec.perception;
     let runs = run_scenes(scene, &skills, scenes, spec.seed, &perception, progress)?;
     let summary = summarise(&runs);
     let file = |name: &str, seed: u64| spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));

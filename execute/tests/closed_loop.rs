@@ -7,6 +7,7 @@
 use slhap_execute::validate::{ValidateSpec, validate};
 use slhap_sim::Scene;
 use slhap_sim::demonstration::DemoConfig;
+use slhap_sim::perception::PerceptionParams;
 
 #[test]
 fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes() {
@@ -47,6 +48,22 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
     // The report serialises for the command line's --json and for Python.
     let json = serde_json::to_value(&report).unwrap();
     assert_eq!(json["scenes"], 4);
+
+    // A sensor with a 2 mm calibration bias per rigid body (sd per axis, seven times the
+    // default): the nut is still seated, or the primitive fails with a class; nothing panics
+    // and nothing is an error of the run.
+    let biased = PerceptionParams { bias_sd: 0.002, ..PerceptionParams::default() };
+    let spec = ValidateSpec { perturb: 1, seed: 1, perception: biased, ..ValidateSpec::default() };
+    let report = validate(&scene, &users[0], &spec, &slhap_sim::progress::quiet).expect("a biased sensor is no error");
+    assert_eq!(report.runs.len(), 2);
+    for x in report.runs.iter().flat_map(|r| &r.results) {
+        assert!(x.success || x.failure.is_some(), "{x:?}");
+        if !x.success {
+            assert!(!x.detail.is_empty(), "{x:?}");
+        }
+    }
+    let screws = report.summary.iter().find(|s| s.primitive == "Screw").unwrap();
+    println!("with a 2 mm bias: Screw {} of {} scheduled", screws.successes, screws.scheduled);
 }
 
 #[test]

@@ -67,6 +67,15 @@ impl PerceptionParams {
         }
     }
 
+    /// `k` times the default noise and bias ([`PerceptionParams::scaled`]), exact for 0; `k`
+    /// must be from 0 to 10 (the error says so).
+    pub fn multiple(k: f64) -> Result<Self, String> {
+        if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
+            return Err("expected a multiple of the default noise from 0 to 10".into());
+        }
+        Ok(if k == 0.0 { Self::exact() } else { Self::scaled(k) })
+    }
+
     /// Checks every field is finite, the deviations ≥ 0 and the occlusion in [0, 1).
     pub fn validate(&self) -> Result<(), crate::SimError> {
         let fields = [

@@ -53,11 +53,8 @@ pub struct ValidateArgs {
 }
 
 /// `--perception K`: exact poses for 0, else the defaults scaled by K.
-fn perception_of(k: f64) -> Result<Option<slhap_sim::perception::PerceptionParams>, UsageError> {
-    if !(k.is_finite() && (0.0..=10.0).contains(&k)) {
-        return Err(UsageError(format!("--perception {k}: expected a multiple of the default noise from 0 to 10")));
-    }
-    Ok((k > 0.0).then(|| slhap_sim::perception::PerceptionParams::scaled(k)))
+fn perception_of(k: f64) -> Result<slhap_sim::perception::PerceptionParams, UsageError> {
+    slhap_sim::perception::PerceptionParams::multiple(k).map_err(|e| UsageError(format!("--perception {k}: {e}")))
 }
 
 /// Runs `slhap validate`.
@@ -152,8 +149,8 @@ mod tests {
 
     #[test]
     fn perception_flag_is_a_checked_multiple_of_the_default() {
-        assert_eq!(perception_of(0.0).unwrap(), None);
-        let p = perception_of(2.0).unwrap().unwrap();
+        assert_eq!(perception_of(0.0).unwrap(), slhap_sim::perception::PerceptionParams::exact());
+        let p = perception_of(2.0).unwrap();
         assert_eq!(p.position_sd, 2.0 * slhap_sim::perception::PerceptionParams::default().position_sd);
         assert_eq!(perception_of(-1.0).unwrap_err().0, "--perception -1: expected a multiple of the default noise from 0 to 10");
         assert!(perception_of(f64::NAN).is_err());

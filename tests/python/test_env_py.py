@@ -311,6 +311,7 @@ def test_validate_runs_the_closed_loop_and_records_the_command():
     expect(ValueError, lambda: slhap.validate(perturb=5000), ["perturb=5000"])
     expect(ValueError, lambda: slhap.validate(scene="/nonexistent/scene.toml"), ["/nonexistent/scene.toml"])
     expect(ValueError, lambda: slhap.validate(source="oracle"), ["source"])
+    expect(ValueError, lambda: slhap.validate(perception=-1.0), ["perception=-1", "from 0 to 10"])
 
 
 def main():

@@ -79,12 +79,15 @@ def validate(
     main1: int = 0,
     record: str | Path | None = None,
     source: str = "identified",
+    perception: float = 1.0,
 ) -> dict[str, Any]:
     """The closed loop, as ``slhap validate --json`` runs it: the passage skills learned from one
     user's recordings (files or folders; default: user 1 of a fresh default dataset), then the
     youBot executes the nut and wheel episodes in ``scene`` (a file, ``builtin:<name>`` or the
     default mockup) and ``perturb`` seeded perturbations of it, the taught command ``command``
-    times and main1 ``main1`` times (recorded as episode MCAP files in ``record``).
+    times and main1 ``main1`` times (recorded as episode MCAP files in ``record``). The robot
+    decides from perceived poses: ``perception`` times the demonstrations' motion-capture noise
+    and marker drift (0: exact poses).
 
     Returns the report: ``summary`` (per primitive: scheduled, attempted, skipped after an
     earlier failure, successes, their 95 % Wilson interval, failure classes, goal errors), ``runs`` (every verdict per scene), ``commands``, ``main1``, ``learned``. Bad input
@@ -95,7 +98,16 @@ def validate(
     """
     paths = [str(p) for p in (recordings or [])]
     text = _native.validate_json(
-        paths, scene, user, int(perturb), int(seed), int(command), int(main1), None if record is None else str(record), source
+        paths,
+        scene,
+        user,
+        int(perturb),
+        int(seed),
+        int(command),
+        int(main1),
+        None if record is None else str(record),
+        source,
+        float(perception),
     )
     return json.loads(text)
 
