@@ -168,15 +168,16 @@ impl Execution {
         }
     }
 
-    /// `object` as seen now, pushed out of what it is in in the believed scene (at most
-    /// [`MAX_START_PUSH`]): a nut resting on the hung wheel, each seen with its own error, is
-    /// seen a fraction of a millimetre into it, and the grasp would be planned that much low.
+    /// `object` as seen now, pushed out of what it is in in the believed scene if that takes at
+    /// most [`MAX_START_PUSH`] (else as seen): a nut resting on the hung wheel, each seen with
+    /// its own error, is seen a fraction of a millimetre into it, and the grasp would be planned
+    /// that much low.
     fn seen_resting(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
         let pose = self.seen(object)?;
         if self.belief.is_exact() {
             return Ok(pose);
         }
-        free_start(&self.believed_feasibility(object)?, &pose, "the seen pose")
+        Ok(free_start(&self.believed_feasibility(object)?, &pose, "the seen pose").unwrap_or(pose))
     }
 
     /// The moving `object` against the scene without the robot, as the robot believes it.
@@ -346,13 +347,22 @@ impl Execution {
         }
     }
 
-    /// Opens the gripper and retreats straight up by `by`.
+    /// Opens the gripper and retreats straight up by `by`, or by half or a quarter of it where
+    /// the arm, at the edge of its reach, cannot go that far from where the base stands: the
+    /// transition to the next primitive plans from wherever the retreat ends.
     fn release_and_retreat(&mut self, by: f64) -> Result<(), Failure> {
         gripper(&mut self.world, false)?;
         self.held = None;
         let tip = self.commanded_tip()?;
-        self.continue_path(&line(&tip, &raised(&tip, by)))?;
-        Ok(())
+        let mut out = Ok(());
+        for d in [by, by / 2.0, by / 4.0] {
+            out = self.continue_path(&line(&tip, &raised(&tip, d))).map(|_| ());
+            match &out {
+                Err(e) if e.class == FailureClass::Ik => continue,
+                _ => break,
+            }
+        }
+        out
     }
 
     /// Descends on the nut from above (fingers open) and closes on it; the fingertip poses of
