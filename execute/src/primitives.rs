@@ -140,11 +140,11 @@ impl Execution {
         }
         let held = self.world.held_by_youbot();
         let mut seen = BTreeMap::new();
-        for (i, o) in self.world.scene().objects.clone().iter().enumerate() {
-            let id = ObjectId(i);
-            if o.parent.is_some() || o.kind == slhap_sim::ObjectKind::Floor || held == Some(id) {
-                continue;
-            }
+        let roots: Vec<ObjectId> = (self.world.scene().objects.iter().enumerate())
+            .filter(|(i, o)| o.parent.is_none() && o.kind != slhap_sim::ObjectKind::Floor && held != Some(ObjectId(*i)))
+            .map(|(i, _)| ObjectId(i))
+            .collect();
+        for id in roots {
             let pose = match self.perception.estimate(&self.world, id, LOOKS) {
                 Some(p) => p,
                 None => match self.memory.get(&id) {

@@ -63,6 +63,8 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
         }
     }
     let screws = report.summary.iter().find(|s| s.primitive == "Screw").unwrap();
+    // The biased sensor reached the insertion: a Screw was planned and run, not only skipped.
+    assert!(screws.attempted >= 1, "{screws:?}");
     println!("with a 2 mm bias: Screw {} of {} scheduled", screws.successes, screws.scheduled);
 }
 
