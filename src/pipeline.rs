@@ -6,7 +6,7 @@
 //! nut primitives with the youBot, and pick the move templates.
 
 use crate::args::PipelineArgs;
-use slhap_execute::skill::{Source, TSR_PRIMITIVES, cases, learn_cases};
+use slhap_execute::skill::{HANDLED_ONLY, Source, TSR_PRIMITIVES, learn_cases};
 use slhap_learning::identify::{IdentifyConfig, Variant, all_evaluations, evaluations, identify_users, table, variant_table};
 use slhap_sim::demonstration::{DemoConfig, NoiseKind};
 use std::fmt::Write as _;
@@ -234,7 +234,11 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     // TSR constraints of the four passage primitives from user 1's
     // identified trajectories, and Table 1 with a few trials.
     let t = std::time::Instant::now();
-    let cases = cases(user, &TSR_PRIMITIVES, Source::Identified)?;
+    // One identification: the passage primitives' occurrences (the first of each is what its
+    // TSR chain is learned from) and the pick-ups' and put-downs'.
+    let handled: Vec<_> = TSR_PRIMITIVES.iter().chain(&HANDLED_ONLY).copied().collect();
+    let occurrences = slhap_execute::skill::occurrences(user, &handled, Source::Identified)?;
+    let cases: Vec<_> = occurrences[..TSR_PRIMITIVES.len()].iter().map(|o| o[0].clone()).collect();
     let learned = learn_cases(&cases)?;
     let bar = crate::progress::Bar::new(progress);
     let (cells, timings) = slhap_execute::table1::table1(
@@ -268,7 +272,9 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     // trajectories, in the default scene and PIPELINE_PERTURBED seeded
     // perturbations.
     let t = std::time::Instant::now();
-    let skills = slhap_execute::scenario::skills_of(&cases, &learned);
+    // Pick-ups and put-downs are learned from their identified occurrences (the hand's
+    // approach, the lift, the descent, the release and the retreat).
+    let skills = slhap_execute::scenario::skills_of(&occurrences, &learned)?;
     let bar = crate::progress::Bar::new(progress);
     let perception = slhap_sim::perception::PerceptionParams::default();
     let runs = slhap_execute::validate::run_scenes(&scene, &skills, PIPELINE_PERTURBED + 1, seed, &perception, &|p| bar.report(p))?;

@@ -27,8 +27,6 @@ pub const GRASP_HEIGHT: f64 = 0.008;
 /// How far the fingertips reach down the wheel's 40 mm knob from its top (m): to 3 mm above
 /// the disc, with the palm still 8 mm above the knob.
 pub const KNOB_DEPTH: f64 = 0.037;
-/// Vertical approach and retreat distance before and after a grasp or release (m).
-pub const APPROACH: f64 = 0.06;
 /// A closed finger nearer the palm's centre than this (m) has closed on nothing.
 pub const EMPTY_FINGER: f64 = 0.005;
 

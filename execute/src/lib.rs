@@ -32,6 +32,7 @@ pub mod error;
 pub mod experiments;
 pub mod feasibility;
 pub mod grasp;
+pub mod handling;
 pub mod held_start;
 pub mod initial_state;
 pub mod moves;

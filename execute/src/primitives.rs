@@ -1,16 +1,22 @@
-//! The primitives executed by the youBot: pick-ups and put-downs of a nut or the wheel as
-//! scripted grasps (approach from above, close or open, retreat); Screw, Unscrew, Hang and
-//! Unhang along the object path that CBiRRT plans with the learned TSR chain in the live
-//! scene. Each returns the predicate's verdict after a settling time, or a classified failure.
+//! The primitives executed by the youBot: pick-ups and put-downs of a nut or the wheel with the
+//! heights learned from their demonstrations (the hand's approach onto the object, the lift,
+//! the descent, the release and the retreat; [`Handling`]); Screw, Unscrew, Hang and Unhang
+//! along the object path that CBiRRT plans with the learned TSR chain in the believed scene,
+//! taken and let go with their demonstrations' approach and retreat. The gripper comes down
+//! onto an object and leaves it straight along the vertical, since its open fingers straddle
+//! the object from above (the gripper's geometry). Each returns the predicate's verdict after a
+//! settling time, or a classified failure.
 
 use crate::belief::Belief;
 use crate::collision::RobotChecker;
 use crate::drive::{gripper, reference, set_opening, track_arm, transition};
 use crate::feasibility::{SceneFeasibility, feasibility};
-use crate::grasp::{APPROACH, close_on, heading, knob_grasps, nut_grasps, raised};
+use crate::grasp::{close_on, heading, knob_grasps, nut_grasps, raised};
+use crate::handling::Handling;
 use crate::passage::{Passage, clear_height};
 use crate::planning::{ROTATION_WEIGHT, space_for, step_for};
 use crate::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
+use crate::skill::FREE_MARGIN;
 use crate::verdict::{Failure, FailureClass, PrimitiveResult};
 use nalgebra::{Isometry3, Translation3, Vector3};
 use slhap_learning::plan::{BridgeParams, PlannerParams, Variant as PlanVariant, plan_variant};
@@ -18,28 +24,12 @@ use slhap_learning::tsr::LearnedTsr;
 use slhap_sim::ObjectId;
 use slhap_sim::World;
 use slhap_sim::perception::{Perception, PerceptionParams};
+use slhap_sim::predicates::PICKED_LIFT;
 use slhap_sim::task::{Primitive, PrimitiveCall};
 use std::collections::BTreeMap;
 
 /// Settling time after a primitive, before its predicate is checked (s).
 pub const SETTLE: f64 = 0.5;
-/// Height a pick-up lifts the object (m); the predicate asks for 3 cm.
-pub const LIFT: f64 = 0.06;
-/// Height a wheel pick-up lifts the wheel (m), and the descent onto its knob: the knob is
-/// 5 cm above the table and 14 cm inside its edge, where a 5-joint arm pointing down reaches
-/// only up to about 16 cm above the floor (joint 4 at its limit).
-pub const TIRE_LIFT: f64 = 0.035;
-/// Vertical descent onto the wheel's knob on the table (m); see [`TIRE_LIFT`].
-pub const TIRE_APPROACH: f64 = 0.02;
-/// Vertical descent onto the knob of a hung wheel (m), which stands higher: the fingertips
-/// start 8 mm above the knob's top. From [`TIRE_APPROACH`] the open fingers already straddle
-/// the knob, 1.5 mm from it, and the base's last few millimetres of tracking in the move there
-/// put a finger on the knob's rim.
-pub const HUNG_TIRE_APPROACH: f64 = 0.045;
-/// Lift the pick-up predicate requires (m).
-pub const MIN_LIFT: f64 = 0.03;
-/// Height above its place from which a put-down releases a nut (m).
-pub const RELEASE_HEIGHT: f64 = 0.002;
 /// Clearance of each open finger from the nut's flats as it descends on a nut (m).
 pub const NUT_CLEARANCE: f64 = 0.0015;
 /// Object paths planned for an insertion before its failure to be reachable is final.
@@ -177,7 +167,7 @@ impl Execution {
         if self.belief.is_exact() {
             return Ok(pose);
         }
-        Ok(free_start(&self.believed_feasibility(object)?, &pose, "the seen pose").unwrap_or(pose))
+        Ok(free_start(&self.world, &self.believed_feasibility(object)?, &pose, "the seen pose").unwrap_or(pose))
     }
 
     /// The moving `object` against the scene without the robot, as the robot believes it.
@@ -212,15 +202,17 @@ impl Execution {
 
     /// Carries the held `object` (grasp transform `grasp`) along `objects`: places the base,
     /// moves there without collision and tracks the gripper path; with `spin_free` (a nut) its
-    /// turn about its axis is free.
+    /// turn about its axis is free, and with `turns` fixed turns of it are tried too where the
+    /// IK's own choice fails.
     fn run_object_path(
         &mut self,
         object: ObjectId,
         objects: &[Isometry3<f64>],
         grasp: &Isometry3<f64>,
         spin_free: bool,
+        turns: bool,
     ) -> Result<JointPath, Failure> {
-        let path = self.place_object_path(object, objects, grasp, spin_free)?;
+        let path = self.place_object_path(object, objects, grasp, spin_free, turns)?;
         self.run_placed(&path)?;
         Ok(path)
     }
@@ -241,6 +233,7 @@ impl Execution {
         objects: &[Isometry3<f64>],
         grasp: &Isometry3<f64>,
         spin_free: bool,
+        turns: bool,
     ) -> Result<JointPath, Failure> {
         let tips: Vec<Isometry3<f64>> = objects.iter().map(|o| o * grasp.inverse()).collect();
         let t = std::time::Instant::now();
@@ -261,7 +254,7 @@ impl Execution {
                 placed = Err(Failure::new(FailureClass::Ik, format!("the fingers could not open at the path's end ({hit})")));
             }
         }
-        if spin_free && placed.is_err() {
+        if spin_free && turns && placed.is_err() {
             // A nut that turns freely: the IK's own choice of the turn about the axis can put a
             // finger into something beside the stud (a hung wheel's ring is 2-6 mm from the
             // fingers when they close across the radius); try the whole orientation at fixed
@@ -347,32 +340,42 @@ impl Execution {
         }
     }
 
-    /// Opens the gripper and retreats straight up by `by`, or by half or a quarter of it where
-    /// the arm, at the edge of its reach, cannot go that far from where the base stands: the
-    /// transition to the next primitive plans from wherever the retreat ends.
+    /// Opens the gripper and retreats straight up by `by`, or by the fractions of it in
+    /// [`REACH_LADDER`] where the arm, at the edge of its reach, cannot go that far from where
+    /// the base stands: the transition to the next primitive plans from wherever the retreat ends.
     fn release_and_retreat(&mut self, by: f64) -> Result<(), Failure> {
         gripper(&mut self.world, false)?;
         self.held = None;
         let tip = self.commanded_tip()?;
-        let mut out = Ok(());
-        for d in [by, by / 2.0, by / 4.0] {
-            out = self.continue_path(&line(&tip, &raised(&tip, d))).map(|_| ());
-            match &out {
-                Err(e) if e.class == FailureClass::Ik => continue,
-                _ => break,
-            }
-        }
-        out
+        self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, by * f))).map(|_| ())).map(|_| ())
     }
 
-    /// Descends on the nut from above (fingers open) and closes on it; the fingertip poses of
-    /// `after` (built from the intended grasp) are solved with the descent so the base does
-    /// not move between them. Returns the grasp transform measured after closing.
-    fn grasp_nut(&mut self, nut: ObjectId, after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>) -> Result<Isometry3<f64>, Failure> {
-        self.grasp_retrying(APPROACH, |me| {
+    /// Runs `attempt` with each fraction of [`REACH_LADDER`] in turn until one is not out of
+    /// the arm's reach (an IK failure); returns its result and the fraction it took.
+    fn reaching<T>(&mut self, mut attempt: impl FnMut(&mut Self, f64) -> Result<T, Failure>) -> Result<(T, f64), Failure> {
+        let mut last = None;
+        for f in REACH_LADDER {
+            match attempt(self, f) {
+                Err(e) if e.class == FailureClass::Ik => last = Some(e),
+                r => return r.map(|t| (t, f)),
+            }
+        }
+        Err(last.unwrap_or_else(|| Failure::new(FailureClass::Ik, "nothing to reach")))
+    }
+
+    /// Descends on the nut from `approach` above (fingers open) and closes on it; the fingertip
+    /// poses of `after` (built from the intended grasp) are solved with the descent so the base
+    /// does not move between them. Returns the grasp transform measured after closing.
+    fn grasp_nut(
+        &mut self,
+        nut: ObjectId,
+        approach: f64,
+        after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>,
+    ) -> Result<Isometry3<f64>, Failure> {
+        self.grasp_retrying(approach, |me| {
             let pose = me.seen_resting(nut)?;
             let grasps = nut_grasps(&pose, heading(&me.commanded_tip()?));
-            me.grasp_object(nut, &pose, grasps, true, APPROACH, &after)
+            me.grasp_object(nut, &pose, grasps, true, approach, &after)
         })
     }
 
@@ -513,11 +516,17 @@ impl Execution {
 
     /// Executes `call` (`learned` is its TSR chain in the reference's frame for Screw, Unscrew,
     /// Hang and Unhang; `place` the pose a put-down puts the object at) and checks its predicate.
-    pub fn run(&mut self, call: &PrimitiveCall, learned: Option<&LearnedTsr>, place: Option<&Isometry3<f64>>) -> PrimitiveResult {
+    pub fn run(
+        &mut self,
+        call: &PrimitiveCall,
+        learned: Option<&LearnedTsr>,
+        handling: Option<&Handling>,
+        place: Option<&Isometry3<f64>>,
+    ) -> PrimitiveResult {
         let t0 = self.world.time();
         self.planning = 0.0;
         self.placed_rest = None;
-        let out = self.believe().and_then(|()| self.run_inner(call, learned, place));
+        let out = self.believe().and_then(|()| self.run_inner(call, learned, handling, place));
         let sim_seconds = self.world.time() - t0;
         let (success, predicate, detail, failure, errors) = match out {
             Ok(o) => (o.holds, o.predicate, o.detail, if o.holds { None } else { Some(FailureClass::Contact) }, o.errors),
@@ -541,38 +550,56 @@ impl Execution {
         &mut self,
         call: &PrimitiveCall,
         learned: Option<&LearnedTsr>,
+        handling: Option<&Handling>,
         place: Option<&Isometry3<f64>>,
     ) -> Result<Outcome, Failure> {
         let object = self.world.id(&call.target)?;
         let reference = self.world.id(&call.reference)?;
         match call.primitive {
             Primitive::PickUpNut | Primitive::PickUpTire => {
-                // The verdict's lift is measured from the true start; the plan uses the seen one.
+                let approach = learned_height(handling, call, "approach", |h| h.approach)?;
+                let lift_by = learned_height(handling, call, "lift", |h| h.lift)?;
+                // The verdict's lift is measured from the true start.
                 let start = self.world.object_pose(object);
+                let nut = call.primitive == Primitive::PickUpNut;
+                // The base is placed for the descent and the lift the postcondition asks
+                // (`picked`); the rest of the learned lift goes from there as far as the arm reaches.
                 let seen = self.seen(object)?;
-                // The wheel's knob stands 5 cm above the table: a lower lift keeps the gripper
-                // within the height a 5-joint arm reaches pointing down from beside the table.
-                let lift_by = if call.primitive == Primitive::PickUpTire { TIRE_LIFT } else { LIFT };
-                let lift = move |grasp: &Isometry3<f64>| {
+                let floor = move |grasp: &Isometry3<f64>| {
                     let g = seen * grasp.inverse();
-                    line(&g, &raised(&g, lift_by))
+                    line(&g, &raised(&g, PICKED_LIFT))
                 };
-                if call.primitive == Primitive::PickUpNut {
-                    self.grasp_nut(object, lift)?;
-                } else {
-                    self.grasp_tire(object, TIRE_APPROACH, lift)?;
-                }
+                let (_, fa) = self.reaching(|me, f| {
+                    if nut { me.grasp_nut(object, approach * f, floor) } else { me.grasp_tire(object, approach * f, floor) }
+                })?;
                 let tip = self.commanded_tip()?;
-                self.continue_or_placed(&line(&tip, &raised(&tip, lift_by)))?;
+                self.continue_or_placed(&line(&tip, &raised(&tip, PICKED_LIFT)))?;
+                let tip = self.commanded_tip()?;
+                let rest = (lift_by - PICKED_LIFT).max(0.0);
+                let higher = self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, rest * f))).map(|_| rest * f));
+                let lifted_by = PICKED_LIFT
+                    + match higher {
+                        Ok((h, _)) => h,
+                        Err(e) if e.class == FailureClass::Ik => 0.0,
+                        Err(e) => return Err(e),
+                    };
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);
                 let lifted = now.translation.z - start.translation.z;
                 let held = self.world.held(object)?;
-                let want = raised(&start, lift_by);
+                let want = raised(&start, lifted_by);
                 Ok(Outcome {
-                    holds: held.holds && lifted >= MIN_LIFT,
+                    holds: held.holds && lifted >= PICKED_LIFT,
                     predicate: predicate_name(call),
-                    detail: format!("lifted {:.1} mm, {}", lifted * 1e3, held.detail),
+                    detail: format!(
+                        "lifted {:.1} mm, {} (approach {:.1} mm, {:.0} % of the learned; lift {:.1} mm of the learned {:.1})",
+                        lifted * 1e3,
+                        held.detail,
+                        approach * fa * 1e3,
+                        fa * 100.0,
+                        lifted_by * 1e3,
+                        lift_by * 1e3
+                    ),
                     errors: Some(errors(&now, &want)),
                 })
             }
@@ -588,7 +615,7 @@ impl Execution {
                 let mapped = learned.transformed(&at);
                 let passage = Passage::of(&mapped, inserting);
                 let mut l = if inserting { Self::seated_on(&feas, &mapped, passage.as_ref())? } else { mapped };
-                l.start = free_start(&feas, &l.start, "the learned start")?;
+                l.start = free_start(&self.world, &feas, &l.start, "the learned start")?;
                 // A removal whose demonstration ends in its passage goes on out along its axis
                 // until the nut has room, as learning tells room, in the believed scene.
                 let clear = match &passage {
@@ -622,7 +649,7 @@ impl Execution {
                     let (objects, path) = loop {
                         attempt += 1;
                         let objects = cut(&dense_path(&self.object_path(&feas, &l)?), &grasp);
-                        match self.place_object_path(object, &objects, &grasp, is_nut) {
+                        match self.place_object_path(object, &objects, &grasp, is_nut, is_nut) {
                             Ok(p) => break (objects, p),
                             Err(e) if e.class == FailureClass::Ik && attempt < PLAN_ATTEMPTS => continue,
                             Err(e) => return Err(e),
@@ -630,20 +657,15 @@ impl Execution {
                     };
                     end = objects.last().copied();
                     self.run_placed(&path)?;
-                    self.release_and_retreat(APPROACH)?;
+                    self.release_and_retreat(learned_height(handling, call, "retreat", |h| h.retreat)?)?;
                 } else {
+                    let approach = learned_height(handling, call, "approach", |h| h.approach)?;
                     let dense = dense_path(&self.object_path(&feas, &l)?);
                     let cut = |grasp: &Isometry3<f64>| cut(&dense, grasp);
                     let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    let grasp = if is_nut {
-                        self.grasp_nut(object, after)?
-                    } else {
-                        // From above the knob where the arm reaches that, else as on the table.
-                        match self.grasp_tire(object, HUNG_TIRE_APPROACH, &after) {
-                            Err(e) if e.class == FailureClass::Ik => self.grasp_tire(object, TIRE_APPROACH, &after)?,
-                            r => r?,
-                        }
-                    };
+                    let (grasp, _) = self.reaching(|me, f| {
+                        if is_nut { me.grasp_nut(object, approach * f, after) } else { me.grasp_tire(object, approach * f, after) }
+                    })?;
                     end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
@@ -669,13 +691,25 @@ impl Execution {
             Primitive::PutDownNut | Primitive::PutDownTire => {
                 let place = place.copied().ok_or_else(|| Failure::new(FailureClass::Ik, "no put-down pose"))?;
                 let grasp = self.held_grasp(object, call.primitive.name())?;
-                let at = raised(&place, RELEASE_HEIGHT);
-                // The wheel goes down onto the table as it came up: its knob is at the edge
-                // of what the arm reaches from beside the table (see [`TIRE_LIFT`]).
+                let descent = learned_height(handling, call, "descent", |h| h.descent)?;
+                let release = learned_height(handling, call, "release", |h| h.release)?;
+                let retreat = learned_height(handling, call, "retreat", |h| h.retreat)?;
+                // Where the object is let go, pushed out of the believed support if perception
+                // puts it a little in (the demonstrated release is within a millimetre of it).
+                let at = free_start(&self.world, &self.believed_feasibility(object)?, &raised(&place, release), "the put-down pose")?;
                 let nut = call.primitive == Primitive::PutDownNut;
-                let approach = if nut { APPROACH } else { TIRE_APPROACH };
-                self.run_object_path(object, &line(&raised(&at, approach), &at), &grasp, nut)?;
-                self.release_and_retreat(approach)?;
+                // Each share of the descent with the IK's own turn of a nut first (a failure to
+                // place the base costs seconds), then with fixed turns.
+                let down = |f: f64| line(&raised(&at, descent * f), &at);
+                match self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, false)) {
+                    Err(e) if e.class == FailureClass::Ik && nut => {
+                        self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, true))?;
+                    }
+                    r => {
+                        r?;
+                    }
+                }
+                self.release_and_retreat(retreat)?;
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);
                 let resting = self.world.resting_on(object, reference)?;
@@ -690,20 +724,48 @@ impl Execution {
     }
 }
 
-/// How far a planning start in collision in the believed scene may be pushed out of it (m):
-/// perception puts two bodies that touch (a nut on the hung wheel) up to a millimetre or two
-/// into each other.
-pub const MAX_START_PUSH: f64 = 0.003;
+/// Fractions of a learned vertical motion of the hand (an approach, a lift, a descent, a
+/// retreat) the robot goes in turn where the arm cannot reach all of it from where the base can
+/// stand: a 5-joint arm pointing down reaches less the higher the hand (the arm's reach, not the
+/// task's). Halving: each failure to place the base costs seconds. A demonstrator lifts a wheel
+/// 10–13 cm and leaves it 15 cm up; from beside the table the arm goes 3–4 cm and 2 cm.
+pub const REACH_LADDER: [f64; 5] = [1.0, 0.5, 0.25, 0.125, 0.0625];
+
+/// The learned height `what` of `call`'s handling, or a failure saying it was not learned.
+fn learned_height(
+    handling: Option<&Handling>,
+    call: &PrimitiveCall,
+    what: &str,
+    of: impl Fn(&Handling) -> Option<f64>,
+) -> Result<f64, Failure> {
+    handling.and_then(of).ok_or_else(|| {
+        Failure::new(
+            FailureClass::Ik,
+            format!("no {what} was learned for {} (no demonstration of it was identified)", call.primitive.name()),
+        )
+    })
+}
+
+/// How far a planning start or a put-down pose in collision in the believed scene may be pushed
+/// out of it (m): perception puts two bodies that touch (a nut on the hung wheel) up to a
+/// millimetre or two into each other, and a wheel seen 0.6° tilted (2.4 SD of the calibration
+/// bias; planner seed 5, scene 3) its rim 3 mm into the table it is put back on.
+pub const MAX_START_PUSH: f64 = 0.005;
 
 /// `start` (`what`, for the error), or the nearest pose out of what it is in in the believed
 /// scene `feas` if that is at most [`MAX_START_PUSH`] away.
-fn free_start(feas: &SceneFeasibility, start: &Isometry3<f64>, what: &str) -> Result<Isometry3<f64>, Failure> {
+fn free_start(world: &World, feas: &SceneFeasibility, start: &Isometry3<f64>, what: &str) -> Result<Isometry3<f64>, Failure> {
     let Some(hit) = feas.scene.collision(start) else { return Ok(*start) };
     match feas.scene.push_out(start) {
         Some(q) if (q.translation.vector - start.translation.vector).norm() <= MAX_START_PUSH => Ok(q),
         _ => Err(Failure::new(
             FailureClass::PlanningTimeOut,
-            format!("{what} is {:.2} mm in the believed scene and cannot be pushed out within 3 mm", hit.depth * 1e3),
+            format!(
+                "{what} is {:.2} mm in `{}` in the believed scene and cannot be pushed out within {:.0} mm",
+                hit.depth * 1e3,
+                world.owner_name(hit.owner),
+                MAX_START_PUSH * 1e3
+            ),
         )),
     }
 }
@@ -771,13 +833,13 @@ fn within_reach<'a>(objects: &'a [Isometry3<f64>], grasp: &Isometry3<f64>) -> &'
 }
 
 /// A nut path (`inserting`: into `passage`; else out of it) with its free part beyond the
-/// passage's learned mouth replaced by a straight line along the passage's axis, [`APPROACH`]
-/// long, from where the path enters the mouth (or to where it leaves it): CBiRRT plans the nut
+/// passage's learned mouth replaced by a straight line along the passage's axis, [`FREE_MARGIN`]
+/// long (the free motion learning keeps beyond a passage), from where the path enters the mouth (or to where it leaves it): CBiRRT plans the nut
 /// alone, and out there its path wanders where the fingers around the nut hit what stands
 /// beside the stud (a hung wheel's ring, 2–6 mm from them). The part through the passage is
 /// kept as planned but for the nut's free turn about its axis, held at one value. A removal
 /// whose demonstration ends in the passage goes on out along the axis to `clear` (the height
-/// where the nut has room again) and [`APPROACH`] beyond; an insertion that starts inside the
+/// where the nut has room again) and [`FREE_MARGIN`] beyond; an insertion that starts inside the
 /// passage is kept whole.
 fn along_axis(path: &[Isometry3<f64>], passage: &Passage, clear: Option<f64>, inserting: bool) -> Vec<Isometry3<f64>> {
     let mut p: Vec<Isometry3<f64>> = path.to_vec();
@@ -785,8 +847,8 @@ fn along_axis(path: &[Isometry3<f64>], passage: &Passage, clear: Option<f64>, in
         p.reverse();
     }
     let (first_on, rise) = match (p.iter().rposition(|o| passage.height(o) > passage.length()), clear) {
-        (Some(k), _) if k + 1 < p.len() && passage.open => (k + 1, APPROACH),
-        (_, Some(h)) if !inserting && !p.is_empty() => (0, (h + APPROACH - passage.height(&p[0])).max(APPROACH)),
+        (Some(k), _) if k + 1 < p.len() && passage.open => (k + 1, FREE_MARGIN),
+        (_, Some(h)) if !inserting && !p.is_empty() => (0, (h + FREE_MARGIN - passage.height(&p[0])).max(FREE_MARGIN)),
         _ => return path.to_vec(),
     };
     // The nut's turn about its axis is free on the round post, and CBiRRT lets it wander; one
@@ -849,14 +911,14 @@ mod tests {
         assert_eq!(out.len(), 3);
         let top = stud.inverse() * out[0];
         assert!(top.translation.vector.xy().norm() < 1e-12, "{top:?}");
-        assert!((top.translation.z - (0.04 + APPROACH)).abs() < 1e-12, "{top:?}");
+        assert!((top.translation.z - (0.04 + FREE_MARGIN)).abs() < 1e-12, "{top:?}");
         // A removal whose demonstration ended 30 mm up goes on to where it has room (49 mm)
-        // and APPROACH beyond.
+        // and FREE_MARGIN beyond.
         let cut = Passage { mouth: on(0.03), open: false, ..passage };
         let out = along_axis(&[on(0.0), on(0.01), on(0.03)], &cut, Some(0.049), false);
         assert_eq!(out.len(), 4);
         let end = stud.inverse() * out[3];
-        assert!((end.translation.z - (0.049 + APPROACH)).abs() < 1e-12, "{end:?}");
+        assert!((end.translation.z - (0.049 + FREE_MARGIN)).abs() < 1e-12, "{end:?}");
         // An insertion that starts inside the passage is kept whole.
         let kept = [on(0.03), on(0.0)];
         assert_eq!(along_axis(&kept, &passage, None, true), kept.to_vec());

@@ -5,8 +5,9 @@
 
 use crate::error::{ExecuteError, Result};
 use crate::feasibility::{Perturbation, perturbed_world};
+use crate::handling::LearnedHandling;
 use crate::primitives::Execution;
-use crate::skill::{Case, Learned, learn};
+use crate::skill::{Case, Learned, TSR_PRIMITIVES, learn};
 use crate::verdict::{PrimitiveResult, Skipped};
 use nalgebra::Isometry3;
 use rand::{Rng, SeedableRng};
@@ -31,26 +32,52 @@ pub const MAX_TABLE_SHIFT: f64 = 0.05;
 pub struct Skill {
     /// The demonstrated call.
     pub call: PrimitiveCall,
-    /// Its TSR chain, in the reference object's frame.
-    pub tsr: LearnedTsr,
+    /// Its TSR chain, in the reference object's frame (the passage primitives of
+    /// [`TSR_PRIMITIVES`]; none for pick-ups and put-downs).
+    pub tsr: Option<LearnedTsr>,
+    /// How the demonstrator's hand took the object or let it go, over the user's occurrences.
+    pub handling: LearnedHandling,
     /// Where it was learned from.
     pub source: String,
     /// Wall time of the learning (s).
     pub seconds: f64,
 }
 
-/// Learns the skills of `cases` (TSR primitives only).
-pub fn learn_skills(cases: &[Case]) -> Result<Vec<Skill>> {
-    let learned = cases.iter().map(|c| learn(c, &slhap_learning::tsr::LearnParams::default())).collect::<Result<Vec<_>>>()?;
-    Ok(skills_of(cases, &learned))
+/// Learns the skills of `occurrences` (per primitive, its demonstrated occurrences with the one
+/// to learn a TSR chain from first): a TSR chain for the primitives of [`TSR_PRIMITIVES`], the
+/// hand's handling over all occurrences for every one.
+pub fn learn_skills(occurrences: &[Vec<Case>]) -> Result<Vec<Skill>> {
+    let learned = occurrences
+        .iter()
+        .filter_map(|o| o.first())
+        .filter(|c| TSR_PRIMITIVES.contains(&c.primitive()))
+        .map(|c| learn(c, &slhap_learning::tsr::LearnParams::default()))
+        .collect::<Result<Vec<_>>>()?;
+    skills_of(occurrences, &learned)
 }
 
-/// The skills of `cases` from their `learned` TSR chains (in the same order).
-pub fn skills_of(cases: &[Case], learned: &[Learned]) -> Vec<Skill> {
-    cases
+/// The skills of `occurrences` (see [`learn_skills`]) with the `learned` TSR chains of the
+/// first cases of those that are [`TSR_PRIMITIVES`] (in the same order), and the handling of
+/// each.
+pub fn skills_of(occurrences: &[Vec<Case>], learned: &[Learned]) -> Result<Vec<Skill>> {
+    let mut chains = learned.iter();
+    occurrences
         .iter()
-        .zip(learned)
-        .map(|(c, l)| Skill { call: c.call.clone(), tsr: l.tsr.clone(), source: c.source.clone(), seconds: l.seconds })
+        .map(|o| {
+            let c = o.first().ok_or_else(|| crate::invalid!("a primitive with no demonstrated occurrence"))?;
+            let l = if TSR_PRIMITIVES.contains(&c.primitive()) {
+                Some(chains.next().ok_or_else(|| crate::invalid!("{}: no TSR chain learned for it", c.source))?)
+            } else {
+                None
+            };
+            Ok(Skill {
+                call: c.call.clone(),
+                tsr: l.map(|l| l.tsr.clone()),
+                handling: LearnedHandling::learn(o).map_err(|e| crate::invalid!("{}: {e}", c.call.primitive.name()))?,
+                source: c.source.clone(),
+                seconds: l.map_or(0.0, |l| l.seconds),
+            })
+        })
         .collect()
 }
 
@@ -130,9 +157,9 @@ impl<'a> Sequence<'a> {
             });
             return;
         }
-        let tsr = self.skills.iter().find(|s| s.call.primitive == call.primitive).map(|s| &s.tsr);
+        let skill = self.skills.iter().find(|s| s.call.primitive == call.primitive);
         let place = self.exec.world.scene().id(&call.target).and_then(|i| self.starts[i.0]);
-        let r = self.exec.run(call, tsr, place.as_ref());
+        let r = self.exec.run(call, skill.and_then(|s| s.tsr.as_ref()), skill.map(|s| &s.handling.chosen), place.as_ref());
         self.results.push(r);
     }
 
@@ -180,7 +207,9 @@ pub fn run_episode(
     let learned =
         |p: Primitive| skills.iter().find(|s| s.call.primitive == p).ok_or_else(|| crate::invalid!("no {} was learned", p.name()));
     let (skill, insert) = (learned(steps[1])?, steps[1]);
-    learned(steps[2])?;
+    for p in steps {
+        learned(p)?;
+    }
     let (object, onto) = (skill.call.target.clone(), skill.call.reference.clone());
     let onto_id = scene.id(&onto).ok_or_else(|| crate::invalid!("the scene has no `{onto}` (the {} demonstration's)", insert.name()))?;
     let table = scene

@@ -17,6 +17,10 @@ use slhap_sim::{ObjectId, Scene, World};
 /// The primitives of Table 1, in its column order.
 pub const TSR_PRIMITIVES: [Primitive; 4] = [Primitive::Unhang, Primitive::Hang, Primitive::Unscrew, Primitive::Screw];
 
+/// The primitives learned as the hand's handling of the object alone (no TSR chain): the
+/// pick-ups and put-downs.
+pub const HANDLED_ONLY: [Primitive; 4] = [Primitive::PickUpNut, Primitive::PutDownNut, Primitive::PickUpTire, Primitive::PutDownTire];
+
 /// Half-width (frames) of the moving average that takes the motion-capture
 /// noise off a demonstrated trajectory before learning: ±7 frames (±70 ms)
 /// divide 1 mm of noise by about 3.9 and keep a 20 mm/s insertion within
@@ -40,6 +44,9 @@ pub struct Case {
     pub state: SymbolicState,
     /// The moving object's poses in its reference object's frame.
     pub trajectory: Vec<Isometry3<f64>>,
+    /// The demonstrator's hand in the same frame at the same instants, smoothed like the
+    /// object; `None` where its marker was lost.
+    pub hand: Vec<Option<Isometry3<f64>>>,
     /// Where it came from (file, time range, how the interval was chosen).
     pub source: String,
     /// The scene it was demonstrated in.
@@ -77,6 +84,18 @@ pub fn smooth(poses: &[Isometry3<f64>], k: usize) -> Vec<Isometry3<f64>> {
     (0..poses.len()).map(|i| mean_pose(&poses[i.saturating_sub(k)..(i + k + 1).min(poses.len())])).collect()
 }
 
+/// [`smooth`] over the poses present, each averaged with the present ones within ±`k` samples;
+/// the missing stay missing.
+pub fn smooth_sparse(poses: &[Option<Isometry3<f64>>], k: usize) -> Vec<Option<Isometry3<f64>>> {
+    (0..poses.len())
+        .map(|i| {
+            poses[i]?;
+            let near: Vec<Isometry3<f64>> = poses[i.saturating_sub(k)..(i + k + 1).min(poses.len())].iter().flatten().copied().collect();
+            Some(mean_pose(&near))
+        })
+        .collect()
+}
+
 /// Builds the case of narrated step `index` of `demo` over `[t0, t1]`.
 pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f64, how: &str) -> Result<Case> {
     let scene = demo.attached_scene(label)?;
@@ -91,8 +110,10 @@ pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f
     );
     let mut obj = Vec::new();
     let mut reference = Vec::new();
+    let mut hand = Vec::new();
     // Lost markers and single-frame outliers are skipped, never filled in.
     let (target_track, reference_track) = (clean_track(demo, ti), clean_track(demo, ri));
+    let hand_track = demo.frame_index("hand").map(|h| clean_track(demo, h)).unwrap_or_default();
     for (k, f) in demo.frames.iter().enumerate().filter(|(_, f)| f.time >= t0 && f.time <= t1) {
         if let (Some(o), Some(r)) = (target_track[k], reference_track[k]) {
             for (p, name) in [(&o, &call.target), (&r, &call.reference)] {
@@ -105,6 +126,7 @@ pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f
             }
             obj.push(o);
             reference.push(r);
+            hand.push(hand_track.get(k).copied().flatten().filter(|h| h.translation.vector.iter().all(|v| v.is_finite())));
         }
     }
     if obj.len() < 2 {
@@ -118,7 +140,8 @@ pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f
     let r = mean_pose(&reference);
     let rel: Vec<Isometry3<f64>> = obj.iter().map(|o| r.inverse() * o).collect();
     let trajectory = smooth(&rel, SMOOTHING);
-    Ok(Case { call, state, trajectory, source: format!("{label}, {t0:.2}–{t1:.2} s ({how})"), scene })
+    let hand = smooth_sparse(&hand.iter().map(|h| h.map(|h| r.inverse() * h)).collect::<Vec<_>>(), SMOOTHING);
+    Ok(Case { call, state, trajectory, hand, source: format!("{label}, {t0:.2}–{t1:.2} s ({how})"), scene })
 }
 
 /// The planning world of a case: the scene without the robot, its objects
@@ -194,12 +217,25 @@ pub fn learn(case: &Case, params: &LearnParams) -> Result<Learned> {
 /// The cases of `primitives` for one user's recordings, over the intervals primitive
 /// identification (ABCDE-density, default configuration) selected from the narration alone.
 pub fn identified_cases(user: &UserRecordings, primitives: &[Primitive]) -> Result<Vec<Case>> {
+    Ok(identified(user, primitives, false)?.into_iter().map(|mut o| o.swap_remove(0)).collect())
+}
+
+/// For each of `primitives`, every occurrence of its identified motif in one user's recordings
+/// as a case (the selected trajectory first, then the motif's other occurrences in signal
+/// order), from the narration alone.
+pub fn identified_occurrences(user: &UserRecordings, primitives: &[Primitive]) -> Result<Vec<Vec<Case>>> {
+    identified(user, primitives, true)
+}
+
+/// [`identified_occurrences`], or only the selected trajectory of each unless `all`.
+fn identified(user: &UserRecordings, primitives: &[Primitive], all: bool) -> Result<Vec<Vec<Case>>> {
     use slhap_learning::identify::{IdentifyConfig, Variant, identify, narrated_input};
     let first = user.demos.first().context_with(|| format!("{} has no recordings", user.user))?;
     let objects = slhap_recorder::scene_objects(first, &user.labels[0])?;
     let demos: Vec<&Demonstration> = user.demos.iter().collect();
     let input = narrated_input(&demos, &user.labels, &objects)?;
     let id = identify(&input.problems, &IdentifyConfig::default(), Variant::AbcdeDensity).context_with(|| user.user.clone())?;
+    let how = "identified, ABCDE-density";
     let mut out = Vec::new();
     for &p in primitives {
         let k = id
@@ -211,8 +247,17 @@ pub fn identified_cases(user: &UserRecordings, primitives: &[Primitive]) -> Resu
             .selected
             .first()
             .context_with(|| format!("{}: identification found no trajectory for {}", user.user, p.name()))?;
-        let n = &input.narrated[k][sel.occurrence];
-        out.push(case_from(&user.demos[n.demo], &user.labels[n.demo], n.index, sel.start, sel.end, "identified, ABCDE-density")?);
+        let case = |occurrence: usize, t0: f64, t1: f64| {
+            let n = &input.narrated[k][occurrence];
+            case_from(&user.demos[n.demo], &user.labels[n.demo], n.index, t0, t1, how)
+        };
+        let mut found = vec![case(sel.occurrence, sel.start, sel.end)?];
+        for o in id.primitives[k].motif.iter().flat_map(|m| &m.occurrences).filter(|_| all) {
+            if o.occurrence != sel.occurrence {
+                found.push(case(o.occurrence, o.start, o.end)?);
+            }
+        }
+        out.push(found);
     }
     Ok(out)
 }
@@ -239,20 +284,35 @@ impl Source {
     }
 }
 
-/// The cases of `primitives` for one user's recordings, from `source`.
+/// The cases of `primitives` for one user's recordings, from `source`: one per primitive, the
+/// first of [`occurrences`].
 pub fn cases(user: &UserRecordings, primitives: &[Primitive], source: Source) -> Result<Vec<Case>> {
     match source {
         Source::Identified => identified_cases(user, primitives),
+        Source::GroundTruth => Ok(occurrences(user, primitives, source)?.into_iter().map(|mut o| o.swap_remove(0)).collect()),
+    }
+}
+
+/// For each of `primitives`, its occurrences in one user's recordings as cases, from `source`:
+/// the identified motif's (the selected trajectory first), or the ground truth's cores (the
+/// first occurrence first).
+pub fn occurrences(user: &UserRecordings, primitives: &[Primitive], source: Source) -> Result<Vec<Vec<Case>>> {
+    match source {
+        Source::Identified => identified_occurrences(user, primitives),
         Source::GroundTruth => primitives
             .iter()
             .map(|&p| {
-                let found = user
+                let found: Vec<Case> = user
                     .demos
                     .iter()
                     .zip(&user.labels)
-                    .find_map(|(d, l)| d.ground_truth.iter().find(|g| g.call.primitive == p).map(|g| (d, l, g)));
-                let (d, l, g) = found.context_with(|| format!("{}: no recording of {} demonstrates {}", user.user, user.user, p.name()))?;
-                case_from(d, l, g.index, g.start, g.end, "ground-truth core")
+                    .flat_map(|(d, l)| d.ground_truth.iter().filter(|g| g.call.primitive == p).map(move |g| (d, l, g)))
+                    .map(|(d, l, g)| case_from(d, l, g.index, g.start, g.end, "ground-truth core"))
+                    .collect::<Result<_>>()?;
+                if found.is_empty() {
+                    return Err(ExecuteError::invalid(format!("{}: no recording of {} demonstrates {}", user.user, user.user, p.name())));
+                }
+                Ok(found)
             })
             .collect(),
     }

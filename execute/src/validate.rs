@@ -8,8 +8,9 @@
 //! [`validate`] is the one entry point, for the command line, Rust tests and Python.
 
 use crate::error::{Context as _, Result};
+use crate::handling::LearnedHandling;
 use crate::scenario::{Episode, SceneRun, Skill, learn_skills, perturbation, run_episode};
-use crate::skill::{Source, TSR_PRIMITIVES, cases};
+use crate::skill::{Source, occurrences};
 use crate::tasks::{CommandRun, RunOptions, run_command, run_learned_plan, teach_add_three_nuts};
 use crate::verdict::FailureClass;
 use crate::wilson::Wilson;
@@ -77,6 +78,9 @@ pub struct LearnedSkill {
     /// Its learned passage, which the executor straightens nut paths along: its length (mm),
     /// whether the demonstration shows the way out of it, and its axis in the reference frame.
     pub passage: Option<PassageSummary>,
+    /// How the hand took or let go of the object: the heights the executor goes (m) and each
+    /// occurrence's.
+    pub handling: LearnedHandling,
 }
 
 /// A learned passage as the report lists it.
@@ -94,7 +98,7 @@ impl PassageSummary {
     /// The passage of `skill`, if its chain has one.
     pub fn of(skill: &Skill) -> Option<PassageSummary> {
         let inserting = matches!(skill.call.primitive, Primitive::Screw | Primitive::Hang);
-        let p = crate::passage::Passage::of(&skill.tsr, inserting)?;
+        let p = crate::passage::Passage::of(skill.tsr.as_ref()?, inserting)?;
         Some(PassageSummary { length_mm: p.length() * 1e3, open: p.open, axis: [p.out.x, p.out.y, p.out.z] })
     }
 }
@@ -239,8 +243,7 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
         std::fs::create_dir_all(d).map_err(|source| crate::ExecuteError::Io { path: d.clone(), source })?;
     }
     let t = std::time::Instant::now();
-    let cases = cases(user, &TSR_PRIMITIVES, spec.source.unwrap_or(Source::Identified))?;
-    let skills = learn_skills(&cases)?;
+    let skills = learn_skills(&occurrences(user, &EPISODE_ORDER, spec.source.unwrap_or(Source::Identified))?)?;
     // main1 as the hierarchy learned from the user's narration of it executes it.
     let main1_htn = if spec.main1 > 0 {
         let k = user
@@ -296,6 +299,7 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
                 source: s.source.clone(),
                 seconds: s.seconds,
                 passage: PassageSummary::of(s),
+                handling: s.handling.clone(),
             })
             .collect(),
         learning_seconds,

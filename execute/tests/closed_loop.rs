@@ -20,9 +20,20 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
     let spec = ValidateSpec { perturb: 3, seed: 1, ..ValidateSpec::default() };
     let report = validate(&scene, &users[0], &spec, &slhap_sim::progress::quiet).unwrap();
     assert_eq!(report.scenes, 4);
-    // Learned from identified intervals, not from ground truth.
+    // Learned from identified intervals, not from ground truth: all eight primitives, the
+    // pick-ups' and put-downs' heights from the user's occurrences of them.
+    assert_eq!(report.learned.len(), 8);
     for l in &report.learned {
         assert!(l.source.contains("identified"), "{}", l.source);
+        assert!(!l.handling.occurrences.is_empty() && l.handling.occurrences.iter().all(|o| o.source.contains("identified")), "{l:?}");
+        let h = &l.handling.chosen;
+        let positive = |v: Option<f64>| v.is_some_and(|v| v > 0.005 && v < 0.5);
+        match &l.call[..l.call.find('(').unwrap_or(0)] {
+            "PickUpNut" | "PickUpTire" => assert!(positive(h.approach) && positive(h.lift) && h.retreat.is_none(), "{l:?}"),
+            "PutDownNut" | "PutDownTire" => assert!(positive(h.descent) && positive(h.retreat) && h.release.is_some(), "{l:?}"),
+            "Screw" | "Hang" => assert!(positive(h.retreat) && h.approach.is_none() && l.passage.is_some(), "{l:?}"),
+            _ => assert!(positive(h.approach) && h.retreat.is_none() && l.passage.is_some(), "{l:?}"),
+        }
     }
     assert_eq!(report.runs.len(), 4);
     // Scene 0 is the unperturbed mockup; the others really moved the hub.

@@ -7,6 +7,9 @@ use crate::scene::{ObjectId, ObjectKind, ShapeSpec};
 use crate::world::{Owner, World};
 use nalgebra::{Point3, Vector3};
 
+/// How high a pick-up lifts its object (m): the `picked` postcondition of PickUpNut and
+/// PickUpTire, which bounds the demonstrator's essential interval and decides the robot's verdict.
+pub const PICKED_LIFT: f64 = 0.03;
 /// Largest distance (m) between a seated nut's axis and its stud's axis.
 pub const SEATED_AXIS_TOLERANCE: f64 = 0.0015;
 /// Largest gap (m) between a resting part's bottom face and its support.

@@ -106,9 +106,18 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
                 p.axis[1],
                 p.axis[2]
             ),
-            None => "no passage".to_string(),
+            None if s.handling.chosen == Default::default() => "no passage".to_string(),
+            None => String::new(),
         };
-        println!("  {} from {}: {passage}", s.call, s.source);
+        let hand = s.handling.chosen.describe();
+        let sep = if passage.is_empty() || hand.is_empty() { "" } else { "; " };
+        println!("  {} from {}: {passage}{sep}{hand}", s.call, s.source);
+        if !hand.is_empty() {
+            for o in &s.handling.occurrences {
+                let what = o.handling.as_ref().map(|h| h.describe()).or(o.error.clone()).unwrap_or_default();
+                println!("      occurrence {}: {what}", o.source);
+            }
+        }
     }
     println!("executed in {} scene(s) of {} (scene 0 unperturbed), seed {}:", n, scene.name, a.seed);
     for r in runs {

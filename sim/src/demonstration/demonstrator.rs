@@ -689,7 +689,7 @@ fn perform_core(run: &mut Run, step: usize, call: &PrimitiveCall) -> Result<Core
                 HandPath { from: run.world.hand_pose()?, to: up(&hand, lift), route: Route::Straight, t0: run.world.time(), duration: d };
             let mut lifted = None;
             run.follow(&path, |w, _| {
-                if lifted.is_none() && w.object_pose(target).translation.z > z0 + 0.03 {
+                if lifted.is_none() && w.object_pose(target).translation.z > z0 + crate::predicates::PICKED_LIFT {
                     lifted = Some(w.time());
                 }
                 false
