@@ -343,11 +343,12 @@ impl Execution {
     /// Opens the gripper and retreats straight up by `by`, or by the fractions of it in
     /// [`REACH_LADDER`] where the arm, at the edge of its reach, cannot go that far from where
     /// the base stands: the transition to the next primitive plans from wherever the retreat ends.
-    fn release_and_retreat(&mut self, by: f64) -> Result<(), Failure> {
+    /// Returns the height it went.
+    fn release_and_retreat(&mut self, by: f64) -> Result<f64, Failure> {
         gripper(&mut self.world, false)?;
         self.held = None;
         let tip = self.commanded_tip()?;
-        self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, by * f))).map(|_| ())).map(|_| ())
+        self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, by * f))).map(|_| by * f)).map(|(h, _)| h)
     }
 
     /// Runs `attempt` with each fraction of [`REACH_LADDER`] in turn until one is not out of
@@ -640,7 +641,7 @@ impl Execution {
                 let cut = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| -> Vec<Isometry3<f64>> {
                     if is_nut { dense.to_vec() } else { within_reach(dense, grasp).to_vec() }
                 };
-                let end;
+                let (end, used);
                 if inserting {
                     // CBiRRT is randomised: a path the arm cannot follow from any base pose is
                     // planned again (the robot has not moved yet), up to PLAN_ATTEMPTS times.
@@ -657,15 +658,18 @@ impl Execution {
                     };
                     end = objects.last().copied();
                     self.run_placed(&path)?;
-                    self.release_and_retreat(learned_height(handling, call, "retreat", |h| h.retreat)?)?;
+                    let learned = learned_height(handling, call, "retreat", |h| h.retreat)?;
+                    let gone = self.release_and_retreat(learned)?;
+                    used = format!("retreat {:.1} mm of the learned {:.1}", gone * 1e3, learned * 1e3);
                 } else {
                     let approach = learned_height(handling, call, "approach", |h| h.approach)?;
                     let dense = dense_path(&self.object_path(&feas, &l)?);
                     let cut = |grasp: &Isometry3<f64>| cut(&dense, grasp);
                     let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    let (grasp, _) = self.reaching(|me, f| {
+                    let (grasp, f) = self.reaching(|me, f| {
                         if is_nut { me.grasp_nut(object, approach * f, after) } else { me.grasp_tire(object, approach * f, after) }
                     })?;
+                    used = format!("approach {:.1} mm of the learned {:.1}", approach * f * 1e3, approach * 1e3);
                     end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
@@ -686,7 +690,12 @@ impl Execution {
                     (!on.holds && off.holds, format!("{word}: {}; {}", on.detail, off.detail))
                 };
                 let end = end.unwrap_or(l.goal);
-                Ok(Outcome { holds, predicate: predicate_name(call), detail, errors: Some(errors(&now, &end)) })
+                Ok(Outcome {
+                    holds,
+                    predicate: predicate_name(call),
+                    detail: format!("{detail} ({used})"),
+                    errors: Some(errors(&now, &end)),
+                })
             }
             Primitive::PutDownNut | Primitive::PutDownTire => {
                 let place = place.copied().ok_or_else(|| Failure::new(FailureClass::Ik, "no put-down pose"))?;
@@ -701,22 +710,30 @@ impl Execution {
                 // Each share of the descent with the IK's own turn of a nut first (a failure to
                 // place the base costs seconds), then with fixed turns.
                 let down = |f: f64| line(&raised(&at, descent * f), &at);
-                match self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, false)) {
+                let (_, f) = match self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, false)) {
                     Err(e) if e.class == FailureClass::Ik && nut => {
-                        self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, true))?;
+                        self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, true))?
                     }
-                    r => {
-                        r?;
-                    }
-                }
-                self.release_and_retreat(retreat)?;
+                    r => r?,
+                };
+                let gone = self.release_and_retreat(retreat)?;
+                let above = (at.translation.vector - place.translation.vector).norm();
                 self.world.step_for(SETTLE);
                 let now = self.world.object_pose(object);
                 let resting = self.world.resting_on(object, reference)?;
                 Ok(Outcome {
                     holds: resting.holds,
                     predicate: predicate_name(call),
-                    detail: resting.detail,
+                    detail: format!(
+                        "{} (descent {:.1} mm of the learned {:.1}; let go {:.1} mm from the place, the learned release {:.1}; retreat {:.1} mm of the learned {:.1})",
+                        resting.detail,
+                        descent * f * 1e3,
+                        descent * 1e3,
+                        above * 1e3,
+                        release * 1e3,
+                        gone * 1e3,
+                        retreat * 1e3
+                    ),
                     errors: Some(errors(&now, &place)),
                 })
             }
