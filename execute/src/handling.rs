@@ -36,8 +36,8 @@ pub const LINE_TOLERANCE: f64 = 0.002;
 /// height for put-downs.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Handling {
-    /// Height the hand comes down from onto its grasp: its height at the start of the interval
-    /// above where it took the object.
+    /// Height the hand comes down from onto its grasp: the top of the straight last part of its
+    /// way there, above where it took the object.
     pub approach: Option<f64>,
     /// Height the hand rises after letting the object go, to its highest in the interval.
     pub retreat: Option<f64>,
@@ -88,11 +88,10 @@ impl Handling {
         if p.starts_holding() {
             let gap = |i: usize| hand[i].map(|h| (h.translation.vector - objects[i].translation.vector).norm());
             let held = (0..objects.len()).find_map(gap).ok_or("the hand is not tracked")?;
-            let r = (0..objects.len())
+            let (r, at) = (0..objects.len())
                 .rev()
-                .find(|&i| gap(i).is_some_and(|d| (d - held).abs() <= TOGETHER))
+                .find_map(|i| hand[i].filter(|_| gap(i).is_some_and(|d| (d - held).abs() <= TOGETHER)).map(|h| (i, z(&h))))
                 .ok_or("the hand never holds the object")?;
-            let at = hand[r].map(|h| z(&h)).unwrap_or(f64::NAN);
             let top = hand[r..].iter().flatten().map(z).fold(at, f64::max);
             out.retreat = Some(top - at);
             if matches!(p, Primitive::PutDownNut | Primitive::PutDownTire) {

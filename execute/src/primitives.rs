@@ -364,19 +364,30 @@ impl Execution {
         Err(last.unwrap_or_else(|| Failure::new(FailureClass::Ik, "nothing to reach")))
     }
 
-    /// Descends on the nut from `approach` above (fingers open) and closes on it; the fingertip
-    /// poses of `after` (built from the intended grasp) are solved with the descent so the base
-    /// does not move between them. Returns the grasp transform measured after closing.
-    fn grasp_nut(
+    /// Descends on `object` from `approach` above (fingers open) and closes on it: a nut on a
+    /// pair of its flats, its turn about its axis free; the wheel by its knob, its whole
+    /// orientation kept (its holes go over the studs). The fingertip poses of `after` (built from
+    /// the intended grasp) are solved with the descent so the base does not move between them.
+    /// Returns the grasp transform measured after closing.
+    fn grasp(
         &mut self,
-        nut: ObjectId,
+        object: ObjectId,
         approach: f64,
         after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>,
     ) -> Result<Isometry3<f64>, Failure> {
+        let knob = match &self.world.scene().get(object).shape {
+            slhap_sim::scene::ShapeSpec::Nut(_) => None,
+            slhap_sim::scene::ShapeSpec::Tire(t) => Some(t.clone()),
+            _ => return Err(Failure::new(FailureClass::Grasp, "neither a nut nor a wheel")),
+        };
         self.grasp_retrying(approach, |me| {
-            let pose = me.seen_resting(nut)?;
-            let grasps = nut_grasps(&pose, heading(&me.commanded_tip()?));
-            me.grasp_object(nut, &pose, grasps, true, approach, &after)
+            let pose = me.seen_resting(object)?;
+            let current = heading(&me.commanded_tip()?);
+            let grasps = match &knob {
+                None => nut_grasps(&pose, current),
+                Some(t) => knob_grasps(&pose, t, current),
+            };
+            me.grasp_object(object, &pose, grasps, knob.is_none(), approach, &after)
         })
     }
 
@@ -394,26 +405,6 @@ impl Execution {
             }
             r => r,
         }
-    }
-
-    /// Descends on the wheel's knob from above and closes on it, as [`Execution::grasp_nut`];
-    /// the wheel's turn about its axis matters (its holes go over the studs), so the whole
-    /// gripper orientation is kept along `after`.
-    fn grasp_tire(
-        &mut self,
-        tire: ObjectId,
-        approach: f64,
-        after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>,
-    ) -> Result<Isometry3<f64>, Failure> {
-        let spec = match &self.world.scene().get(tire).shape {
-            slhap_sim::scene::ShapeSpec::Tire(t) => t.clone(),
-            _ => return Err(Failure::new(FailureClass::Grasp, "not a wheel")),
-        };
-        self.grasp_retrying(approach, |me| {
-            let pose = me.seen_resting(tire)?;
-            let grasps = knob_grasps(&pose, &spec, heading(&me.commanded_tip()?));
-            me.grasp_object(tire, &pose, grasps, false, approach, &after)
-        })
     }
 
     /// Grasps `object`, perceived at `pose`, with the first of `grasps` the arm reaches.
@@ -562,7 +553,6 @@ impl Execution {
                 let lift_by = learned_height(handling, call, "lift", |h| h.lift)?;
                 // The verdict's lift is measured from the true start.
                 let start = self.world.object_pose(object);
-                let nut = call.primitive == Primitive::PickUpNut;
                 // The base is placed for the descent and the lift the postcondition asks
                 // (`picked`); the rest of the learned lift goes from there as far as the arm reaches.
                 let seen = self.seen(object)?;
@@ -570,9 +560,7 @@ impl Execution {
                     let g = seen * grasp.inverse();
                     line(&g, &raised(&g, PICKED_LIFT))
                 };
-                let (_, fa) = self.reaching(|me, f| {
-                    if nut { me.grasp_nut(object, approach * f, floor) } else { me.grasp_tire(object, approach * f, floor) }
-                })?;
+                let (_, fa) = self.reaching(|me, f| me.grasp(object, approach * f, floor))?;
                 let tip = self.commanded_tip()?;
                 self.continue_or_placed(&line(&tip, &raised(&tip, PICKED_LIFT)))?;
                 let tip = self.commanded_tip()?;
@@ -666,9 +654,7 @@ impl Execution {
                     let dense = dense_path(&self.object_path(&feas, &l)?);
                     let cut = |grasp: &Isometry3<f64>| cut(&dense, grasp);
                     let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    let (grasp, f) = self.reaching(|me, f| {
-                        if is_nut { me.grasp_nut(object, approach * f, after) } else { me.grasp_tire(object, approach * f, after) }
-                    })?;
+                    let (grasp, f) = self.reaching(|me, f| me.grasp(object, approach * f, after))?;
                     used = format!("approach {:.1} mm of the learned {:.1}", approach * f * 1e3, approach * 1e3);
                     end = cut(&grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
@@ -745,7 +731,7 @@ impl Execution {
 /// retreat) the robot goes in turn where the arm cannot reach all of it from where the base can
 /// stand: a 5-joint arm pointing down reaches less the higher the hand (the arm's reach, not the
 /// task's). Halving: each failure to place the base costs seconds. A demonstrator lifts a wheel
-/// 10–13 cm and leaves it 15 cm up; from beside the table the arm goes 3–4 cm and 2 cm.
+/// 10–13 cm; from beside the table the arm lifted it 41–52 mm (seed 0, 50 scenes).
 pub const REACH_LADDER: [f64; 5] = [1.0, 0.5, 0.25, 0.125, 0.0625];
 
 /// The learned height `what` of `call`'s handling, or a failure saying it was not learned.

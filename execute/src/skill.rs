@@ -81,7 +81,7 @@ fn mean_pose(ps: &[Isometry3<f64>]) -> Isometry3<f64> {
 
 /// Centred moving average over ±`k` samples.
 pub fn smooth(poses: &[Isometry3<f64>], k: usize) -> Vec<Isometry3<f64>> {
-    (0..poses.len()).map(|i| mean_pose(&poses[i.saturating_sub(k)..(i + k + 1).min(poses.len())])).collect()
+    smooth_sparse(&poses.iter().copied().map(Some).collect::<Vec<_>>(), k).into_iter().flatten().collect()
 }
 
 /// [`smooth`] over the poses present, each averaged with the present ones within ±`k` samples;
@@ -114,9 +114,11 @@ pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f
     // Lost markers and single-frame outliers are skipped, never filled in.
     let (target_track, reference_track) = (clean_track(demo, ti), clean_track(demo, ri));
     let hand_track = demo.frame_index("hand").map(|h| clean_track(demo, h)).unwrap_or_default();
+    let hand_name = "hand".to_string();
     for (k, f) in demo.frames.iter().enumerate().filter(|(_, f)| f.time >= t0 && f.time <= t1) {
         if let (Some(o), Some(r)) = (target_track[k], reference_track[k]) {
-            for (p, name) in [(&o, &call.target), (&r, &call.reference)] {
+            let h = hand_track.get(k).copied().flatten();
+            for (p, name) in [(&o, &call.target), (&r, &call.reference)].into_iter().chain(h.as_ref().map(|h| (h, &hand_name))) {
                 if !p.translation.vector.iter().chain(p.rotation.coords.iter()).all(|v| v.is_finite()) {
                     return Err(ExecuteError::invalid(format!(
                         "{label}: frame {k} ({:.3} s): the pose of `{name}` is not finite; expected finite poses",
@@ -126,7 +128,7 @@ pub fn case_from(demo: &Demonstration, label: &str, index: usize, t0: f64, t1: f
             }
             obj.push(o);
             reference.push(r);
-            hand.push(hand_track.get(k).copied().flatten().filter(|h| h.translation.vector.iter().all(|v| v.is_finite())));
+            hand.push(h);
         }
     }
     if obj.len() < 2 {
@@ -214,20 +216,9 @@ pub fn learn(case: &Case, params: &LearnParams) -> Result<Learned> {
     Ok(Learned { tsr: skill.transformed(&reference.inverse()), ratios: out.exploration.ratios(), seconds })
 }
 
-/// The cases of `primitives` for one user's recordings, over the intervals primitive
-/// identification (ABCDE-density, default configuration) selected from the narration alone.
-pub fn identified_cases(user: &UserRecordings, primitives: &[Primitive]) -> Result<Vec<Case>> {
-    Ok(identified(user, primitives, false)?.into_iter().map(|mut o| o.swap_remove(0)).collect())
-}
-
-/// For each of `primitives`, every occurrence of its identified motif in one user's recordings
-/// as a case (the selected trajectory first, then the motif's other occurrences in signal
-/// order), from the narration alone.
-pub fn identified_occurrences(user: &UserRecordings, primitives: &[Primitive]) -> Result<Vec<Vec<Case>>> {
-    identified(user, primitives, true)
-}
-
-/// [`identified_occurrences`], or only the selected trajectory of each unless `all`.
+/// For each of `primitives`, its case over the interval primitive identification
+/// (ABCDE-density, default configuration) selected from the narration alone and, with `all`,
+/// those of the motif's other occurrences in signal order.
 fn identified(user: &UserRecordings, primitives: &[Primitive], all: bool) -> Result<Vec<Vec<Case>>> {
     use slhap_learning::identify::{IdentifyConfig, Variant, identify, narrated_input};
     let first = user.demos.first().context_with(|| format!("{} has no recordings", user.user))?;
@@ -287,18 +278,20 @@ impl Source {
 /// The cases of `primitives` for one user's recordings, from `source`: one per primitive, the
 /// first of [`occurrences`].
 pub fn cases(user: &UserRecordings, primitives: &[Primitive], source: Source) -> Result<Vec<Case>> {
-    match source {
-        Source::Identified => identified_cases(user, primitives),
-        Source::GroundTruth => Ok(occurrences(user, primitives, source)?.into_iter().map(|mut o| o.swap_remove(0)).collect()),
-    }
+    Ok(gathered(user, primitives, source, false)?.into_iter().map(|mut o| o.swap_remove(0)).collect())
 }
 
 /// For each of `primitives`, its occurrences in one user's recordings as cases, from `source`:
 /// the identified motif's (the selected trajectory first), or the ground truth's cores (the
 /// first occurrence first).
 pub fn occurrences(user: &UserRecordings, primitives: &[Primitive], source: Source) -> Result<Vec<Vec<Case>>> {
+    gathered(user, primitives, source, true)
+}
+
+/// [`occurrences`], or only the first of each unless `all`.
+fn gathered(user: &UserRecordings, primitives: &[Primitive], source: Source, all: bool) -> Result<Vec<Vec<Case>>> {
     match source {
-        Source::Identified => identified_occurrences(user, primitives),
+        Source::Identified => identified(user, primitives, all),
         Source::GroundTruth => primitives
             .iter()
             .map(|&p| {
@@ -307,6 +300,7 @@ pub fn occurrences(user: &UserRecordings, primitives: &[Primitive], source: Sour
                     .iter()
                     .zip(&user.labels)
                     .flat_map(|(d, l)| d.ground_truth.iter().filter(|g| g.call.primitive == p).map(move |g| (d, l, g)))
+                    .take(if all { usize::MAX } else { 1 })
                     .map(|(d, l, g)| case_from(d, l, g.index, g.start, g.end, "ground-truth core"))
                     .collect::<Result<_>>()?;
                 if found.is_empty() {

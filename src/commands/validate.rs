@@ -9,6 +9,7 @@ use crate::UsageError;
 use crate::args::CaseArgs;
 use crate::text::validation::{command_text, run_text, summary_text};
 use clap::Args;
+use slhap_execute::skill::TSR_PRIMITIVES;
 use slhap_execute::validate::{ValidateSpec, validate};
 
 /// Arguments of `slhap validate`.
@@ -106,7 +107,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
                 p.axis[1],
                 p.axis[2]
             ),
-            None if s.handling.chosen == Default::default() => "no passage".to_string(),
+            None if TSR_PRIMITIVES.iter().any(|p| s.call.starts_with(p.name())) => "no passage".to_string(),
             None => String::new(),
         };
         let hand = s.handling.chosen.describe();
