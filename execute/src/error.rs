@@ -54,6 +54,10 @@ pub enum ExecuteError {
     /// Input that does not fit: the message names it and what was expected.
     #[error("{0}")]
     Invalid(String),
+    /// A demonstrated trajectory that cannot be learned from: a pose deep in the scene (the
+    /// message names the recording, the pose and what it is inside).
+    #[error("{0}")]
+    Unusable(String),
     /// An error with what was being done when it happened.
     #[error("{context}: {source}")]
     Context {

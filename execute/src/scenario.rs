@@ -45,15 +45,43 @@ pub struct Skill {
 
 /// Learns the skills of `occurrences` (per primitive, its demonstrated occurrences with the one
 /// to learn a TSR chain from first): a TSR chain for the primitives of [`TSR_PRIMITIVES`], the
-/// hand's handling over all occurrences for every one.
+/// hand's handling over all occurrences for every one. An occurrence whose trajectory cannot be
+/// learned from (a pose deep in the scene, [`ExecuteError::Unusable`]) gives way to the next one
+/// in order, as a learner would skip a bad take; the skill names the one it was learned from.
 pub fn learn_skills(occurrences: &[Vec<Case>]) -> Result<Vec<Skill>> {
-    let learned = occurrences
-        .iter()
-        .filter_map(|o| o.first())
-        .filter(|c| TSR_PRIMITIVES.contains(&c.primitive()))
-        .map(|c| learn(c, &slhap_learning::tsr::LearnParams::default()))
-        .collect::<Result<Vec<_>>>()?;
-    skills_of(occurrences, &learned)
+    let mut ordered = Vec::with_capacity(occurrences.len());
+    let mut learned = Vec::new();
+    for o in occurrences {
+        let mut o = o.clone();
+        if o.first().is_some_and(|c| TSR_PRIMITIVES.contains(&c.primitive())) {
+            let (k, l) = first_learnable(&o)?;
+            // The learned case goes first; the others keep their order.
+            o[..=k].rotate_right(1);
+            learned.push(l);
+        }
+        ordered.push(o);
+    }
+    skills_of(&ordered, &learned)
+}
+
+/// The index of the first of `cases` a TSR chain can be learned from, and that chain; the
+/// first case's error if none can.
+fn first_learnable(cases: &[Case]) -> Result<(usize, Learned)> {
+    let mut first_error = None;
+    for (k, c) in cases.iter().enumerate() {
+        match learn(c, &slhap_learning::tsr::LearnParams::default()) {
+            Ok(l) => return Ok((k, l)),
+            Err(ExecuteError::Unusable(m)) => {
+                first_error.get_or_insert(m);
+            }
+            Err(e) => return Err(e),
+        }
+    }
+    Err(ExecuteError::Unusable(format!(
+        "{} (and none of its {} other occurrences can be learned from either)",
+        first_error.unwrap_or_else(|| "no demonstrated occurrence".into()),
+        cases.len().saturating_sub(1)
+    )))
 }
 
 /// The skills of `occurrences` (see [`learn_skills`]) with the `learned` TSR chains of the

@@ -191,7 +191,7 @@ pub fn learn(case: &Case, params: &LearnParams) -> Result<Learned> {
             Some(h) if h.depth <= MAX_DEMO_PENETRATION => match feas.scene.push_out(&p) {
                 Some(q) => in_world.push(q),
                 None => {
-                    return Err(ExecuteError::invalid(format!(
+                    return Err(ExecuteError::Unusable(format!(
                         "{}: demonstrated pose {i} cannot be freed from {}",
                         case.source,
                         world.owner_name(h.owner)
@@ -199,7 +199,7 @@ pub fn learn(case: &Case, params: &LearnParams) -> Result<Learned> {
                 }
             },
             Some(h) => {
-                return Err(ExecuteError::invalid(format!(
+                return Err(ExecuteError::Unusable(format!(
                     "{}: demonstrated pose {i} of {} is {:.2} mm inside {}; expected a collision-free trajectory",
                     case.source,
                     case.trajectory.len(),
