@@ -25,7 +25,11 @@ pub const HOLD_FORCE: f64 = 0.02;
 /// the nut is seated.
 pub const GRASP_HEIGHT: f64 = 0.008;
 /// How far the fingertips reach down the wheel's 40 mm knob from its top (m): to 3 mm above
-/// the disc, with the palm still 8 mm above the knob.
+/// the disc, with the palm still 8 mm above the knob. The gripper's depth, not the learned
+/// hold (`Handling::hold`, where the demonstrator's hand closed: 12 mm below the knob's top):
+/// with the fingertips there the youBot reached the wheel from no base pose (its base 94–96 mm
+/// in the table, 10 of 10 scenes of `validate --perturb 9 --seed 0`), 25 mm higher than a
+/// 5-joint arm pointing down reaches beside the table.
 pub const KNOB_DEPTH: f64 = 0.037;
 /// A closed finger nearer the palm's centre than this (m) has closed on nothing.
 pub const EMPTY_FINGER: f64 = 0.005;

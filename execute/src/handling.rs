@@ -31,11 +31,14 @@ pub const LINE_START: f64 = 0.02;
 pub const LINE_TOLERANCE: f64 = 0.002;
 
 /// What a demonstration shows of the hand's handling of its object (m). Each is there for the
-/// primitives that have that part: an approach for those that begin by taking the object, a
-/// retreat for those that end by letting it go, a lift for pick-ups, a descent and a release
+/// primitives that have that part: a hold and an approach for those that begin by taking the
+/// object, a retreat for those that end by letting it go, a lift for pick-ups, a descent and a release
 /// height for put-downs.
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct Handling {
+    /// Height above the object's origin, along its axis, of where the hand closed on it: the
+    /// hand's position as the object started moving, in the object's frame where it rested.
+    pub hold: Option<f64>,
     /// Height the hand comes down from onto its grasp: the top of the straight last part of its
     /// way there, above where it took the object.
     pub approach: Option<f64>,
@@ -69,6 +72,7 @@ impl Handling {
             // Where the hand closed: where it was as the object started moving, less the
             // object's motion by then.
             let closed = at.translation.vector - (objects[g].translation.vector - first.translation.vector);
+            out.hold = Some((first.inverse() * nalgebra::Point3::from(closed)).z);
             // The approach is the straight last part of the hand's way there (within
             // APPROACH_CONE of the vertical): before it, the hand came from elsewhere on a curve
             // (a transition the robot plans itself, or the interval began earlier).
@@ -105,6 +109,7 @@ impl Handling {
     /// The learned values in words (mm), for reports.
     pub fn describe(&self) -> String {
         let parts: Vec<String> = [
+            ("hold", self.hold),
             ("approach", self.approach),
             ("lift", self.lift),
             ("descent", self.descent),
@@ -160,6 +165,7 @@ impl LearnedHandling {
             v.get(v.len() / 2).copied()
         };
         let chosen = Handling {
+            hold: median(|h| h.hold),
             approach: median(|h| h.approach),
             retreat: median(|h| h.retreat),
             lift: median(|h| h.lift),
@@ -195,6 +201,7 @@ mod tests {
         }
         let h = Handling::of_tracks(Primitive::PickUpNut, &objects, &hand).unwrap();
         assert!((h.approach.unwrap() - 0.070).abs() < 1e-9, "{h:?}");
+        assert!((h.hold.unwrap() - 0.010).abs() < 1e-9, "{h:?}");
         assert!((h.lift.unwrap() - 0.090).abs() < 1e-9, "{h:?}");
         assert_eq!((h.retreat, h.descent, h.release), (None, None, None));
         // Put-down: lowered 50 mm to 1 mm above where it rests, let go (it falls), the hand

@@ -486,24 +486,31 @@ impl Execution {
         }
     }
 
-    /// The insertion chain `mapped` (mapped onto the believed reference), raised out along its
-    /// learned passage as far as its goal is in something that was not there in the
-    /// demonstration (`feas`: the moving object against the believed world): a nut screwed on
-    /// where the demonstrated nut went onto a bare stud seats on the hung wheel, 1–30 mm higher.
-    fn seated_on(feas: &SceneFeasibility, mapped: &LearnedTsr, passage: Option<&Passage>) -> Result<LearnedTsr, Failure> {
+    /// The chain `mapped` (mapped onto the believed reference), raised out along its learned
+    /// passage as far as its seated end (an insertion's goal, a removal's start; `inserting`) is
+    /// in something that was not there in the demonstration (`feas`: the moving object against
+    /// the believed world): a nut screwed on where the demonstrated nut went onto a bare stud
+    /// seats on the hung wheel, 1–30 mm higher, and is taken off from there.
+    fn seated_on(feas: &SceneFeasibility, mapped: &LearnedTsr, passage: Option<&Passage>, inserting: bool) -> Result<LearnedTsr, Failure> {
         use slhap_learning::tsr::feasibility::Feasibility as _;
-        if feas.pose_free(&mapped.goal) {
+        let (seated, what) = if inserting { (&mapped.goal, "goal") } else { (&mapped.start, "start") };
+        if feas.pose_free(seated) {
             return Ok(mapped.clone());
         }
         let p = passage.ok_or_else(|| {
-            Failure::new(FailureClass::PlanningTimeOut, "the learned goal is in collision, and its chain has no passage to raise it along")
+            Failure::new(
+                FailureClass::PlanningTimeOut,
+                format!("the learned {what} is in collision, and its chain has no passage to raise it along"),
+            )
         })?;
         let raised = |d: f64| Isometry3::from_parts(Translation3::from(p.out.into_inner() * d), nalgebra::UnitQuaternion::identity());
         (1..=SEAT_STEPS)
             .map(|k| k as f64 * SEAT_STEP)
-            .find(|d| feas.pose_free(&(raised(*d) * mapped.goal)))
+            .find(|d| feas.pose_free(&(raised(*d) * seated)))
             .map(|d| mapped.transformed(&raised(d + SEAT_STEP)))
-            .ok_or_else(|| Failure::new(FailureClass::PlanningTimeOut, "the learned goal is in collision, and stays so raised 30 mm"))
+            .ok_or_else(|| {
+                Failure::new(FailureClass::PlanningTimeOut, format!("the learned {what} is in collision, and stays so raised 30 mm"))
+            })
     }
 
     /// Executes `call` (`learned` is its TSR chain in the reference's frame for Screw, Unscrew,
@@ -554,19 +561,21 @@ impl Execution {
                 // The verdict's lift is measured from the true start.
                 let start = self.world.object_pose(object);
                 // The base is placed for the descent and the lift the postcondition asks
-                // (`picked`); the rest of the learned lift goes from there as far as the arm reaches.
+                // (`picked`) with the hold's margin; the rest of the learned lift goes from there
+                // as far as the arm reaches.
+                let floor_lift = PICKED_LIFT + LIFT_MARGIN;
                 let seen = self.seen(object)?;
                 let floor = move |grasp: &Isometry3<f64>| {
                     let g = seen * grasp.inverse();
-                    line(&g, &raised(&g, PICKED_LIFT))
+                    line(&g, &raised(&g, floor_lift))
                 };
                 let (_, fa) = self.reaching(|me, f| me.grasp(object, approach * f, floor))?;
                 let tip = self.commanded_tip()?;
-                self.continue_or_placed(&line(&tip, &raised(&tip, PICKED_LIFT)))?;
+                self.continue_or_placed(&line(&tip, &raised(&tip, floor_lift)))?;
                 let tip = self.commanded_tip()?;
-                let rest = (lift_by - PICKED_LIFT).max(0.0);
+                let rest = (lift_by - floor_lift).max(0.0);
                 let higher = self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, rest * f))).map(|_| rest * f));
-                let lifted_by = PICKED_LIFT
+                let lifted_by = floor_lift
                     + match higher {
                         Ok((h, _)) => h,
                         Err(e) if e.class == FailureClass::Ik => 0.0,
@@ -603,7 +612,7 @@ impl Execution {
                 let at = self.believed(reference)?;
                 let mapped = learned.transformed(&at);
                 let passage = Passage::of(&mapped, inserting);
-                let mut l = if inserting { Self::seated_on(&feas, &mapped, passage.as_ref())? } else { mapped };
+                let mut l = Self::seated_on(&feas, &mapped, passage.as_ref(), inserting)?;
                 l.start = free_start(&self.world, &feas, &l.start, "the learned start")?;
                 // A removal whose demonstration ends in its passage goes on out along its axis
                 // until the nut has room, as learning tells room, in the believed scene.
@@ -726,6 +735,12 @@ impl Execution {
         }
     }
 }
+
+/// How much higher than the postcondition's lift (`PICKED_LIFT`) the base is placed to lift a
+/// picked object (m): the compliant hold lets a wheel sag 0.4 mm under its weight, and a lift
+/// that reached the postcondition's 30 mm at the fingertip left the wheel 29.6 mm up
+/// (demonstration seed 4). The robot's hold, not the task.
+pub const LIFT_MARGIN: f64 = 0.005;
 
 /// Fractions of a learned vertical motion of the hand (an approach, a lift, a descent, a
 /// retreat) the robot goes in turn where the arm cannot reach all of it from where the base can

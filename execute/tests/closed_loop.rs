@@ -9,16 +9,22 @@ use slhap_sim::Scene;
 use slhap_sim::demonstration::DemoConfig;
 use slhap_sim::perception::PerceptionParams;
 
-#[test]
-fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes() {
-    // One user of the default dataset (seed 1), written and read back as a user of the files would.
-    let dir = std::env::temp_dir().join(format!("slhap-execute-test-{}", std::process::id()));
+/// User 1 of the default dataset (seed 1), written to a folder named for `test` and read back as
+/// a user of the files would.
+fn user1(test: &str) -> slhap_sim::demonstration::UserRecordings {
+    let dir = std::env::temp_dir().join(format!("slhap-execute-{test}-{}", std::process::id()));
     slhap_recorder::generate_default(1, 1, &DemoConfig::default(), &dir, None, &slhap_sim::progress::quiet).unwrap();
     let users = slhap_recorder::load_users_at(std::slice::from_ref(&dir)).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
+    users.into_iter().next().unwrap()
+}
+
+#[test]
+fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes() {
+    let user = user1("closed-loop");
     let scene = Scene::default_scene().unwrap();
     let spec = ValidateSpec { perturb: 3, seed: 1, ..ValidateSpec::default() };
-    let report = validate(&scene, &users[0], &spec, &slhap_sim::progress::quiet).unwrap();
+    let report = validate(&scene, &user, &spec, &slhap_sim::progress::quiet).unwrap();
     assert_eq!(report.scenes, 4);
     // Learned from identified intervals, not from ground truth: all eight primitives, the
     // pick-ups' and put-downs' heights from the user's occurrences of them.
@@ -29,10 +35,14 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
         let h = &l.handling.chosen;
         let positive = |v: Option<f64>| v.is_some_and(|v| v > 0.005 && v < 0.5);
         match &l.call[..l.call.find('(').unwrap_or(0)] {
-            "PickUpNut" | "PickUpTire" => assert!(positive(h.approach) && positive(h.lift) && h.retreat.is_none(), "{l:?}"),
-            "PutDownNut" | "PutDownTire" => assert!(positive(h.descent) && positive(h.retreat) && h.release.is_some(), "{l:?}"),
+            "PickUpNut" | "PickUpTire" => {
+                assert!(positive(h.hold) && positive(h.approach) && positive(h.lift) && h.retreat.is_none(), "{l:?}")
+            }
+            "PutDownNut" | "PutDownTire" => {
+                assert!(h.hold.is_none() && positive(h.descent) && positive(h.retreat) && h.release.is_some(), "{l:?}")
+            }
             "Screw" | "Hang" => assert!(positive(h.retreat) && h.approach.is_none() && l.passage.is_some(), "{l:?}"),
-            _ => assert!(positive(h.approach) && h.retreat.is_none() && l.passage.is_some(), "{l:?}"),
+            _ => assert!(positive(h.hold) && positive(h.approach) && h.retreat.is_none() && l.passage.is_some(), "{l:?}"),
         }
     }
     assert_eq!(report.runs.len(), 4);
@@ -65,7 +75,7 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
     // and nothing is an error of the run.
     let biased = PerceptionParams { bias_sd: 0.002, ..PerceptionParams::default() };
     let spec = ValidateSpec { perturb: 1, seed: 1, perception: biased, ..ValidateSpec::default() };
-    let report = validate(&scene, &users[0], &spec, &slhap_sim::progress::quiet).expect("a biased sensor is no error");
+    let report = validate(&scene, &user, &spec, &slhap_sim::progress::quiet).expect("a biased sensor is no error");
     assert_eq!(report.runs.len(), 2);
     for x in report.runs.iter().flat_map(|r| &r.results) {
         assert!(x.success || x.failure.is_some(), "{x:?}");
@@ -77,6 +87,29 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
     // The biased sensor reached the insertion: a Screw was planned and run, not only skipped.
     assert!(screws.attempted >= 1, "{screws:?}");
     println!("with a 2 mm bias: Screw {} of {} scheduled", screws.successes, screws.scheduled);
+}
+
+#[test]
+fn a_demonstration_pushed_into_the_stud_gives_way_to_the_next_occurrence() {
+    use slhap_execute::skill::{Source, occurrences};
+    use slhap_sim::task::Primitive;
+    let user = user1("unusable");
+    let mut cases = occurrences(&user, &[Primitive::Screw], Source::Identified).unwrap();
+    assert!(cases[0].len() >= 2, "{} occurrences of Screw", cases[0].len());
+    let second = cases[0][1].source.clone();
+    // The selected occurrence's seated pose 10 mm down the stud: inside the hub.
+    let bad = &mut cases[0][0];
+    let last = bad.trajectory.len() - 1;
+    bad.trajectory[last].translation.vector.z -= 0.010;
+    let skills = slhap_execute::scenario::learn_skills(&cases).unwrap();
+    assert_eq!(skills[0].source, second);
+    // With every occurrence unusable the error names the first and counts the others.
+    for c in cases[0].iter_mut() {
+        let last = c.trajectory.len() - 1;
+        c.trajectory[last].translation.vector.z -= 0.010;
+    }
+    let err = slhap_execute::scenario::learn_skills(&cases).err().expect("no occurrence is usable").to_string();
+    assert!(err.contains("inside") && err.contains("other occurrences"), "{err}");
 }
 
 #[test]
