@@ -43,20 +43,21 @@ pub struct Skill {
     pub seconds: f64,
 }
 
-/// Learns the skills of `occurrences` (per primitive, its demonstrated occurrences with the one
-/// to learn a TSR chain from first): a TSR chain for the primitives of [`TSR_PRIMITIVES`], the
-/// hand's handling over all occurrences for every one. An occurrence whose trajectory cannot be
-/// learned from (a pose deep in the scene, [`ExecuteError::Unusable`]) gives way to the next one
-/// in order, as a learner would skip a bad take; the skill names the one it was learned from.
+/// Learns the skills of `occurrences` (per primitive, its demonstrated occurrences, the one
+/// primitive identification selected first): a TSR chain for the primitives of
+/// [`TSR_PRIMITIVES`] from the most representative occurrence (see [`representative`]), the
+/// hand's handling over all occurrences for every one. The skill names the occurrence its chain
+/// was learned from.
 pub fn learn_skills(occurrences: &[Vec<Case>]) -> Result<Vec<Skill>> {
     let mut ordered = Vec::with_capacity(occurrences.len());
     let mut learned = Vec::new();
     for o in occurrences {
         let mut o = o.clone();
         if o.first().is_some_and(|c| TSR_PRIMITIVES.contains(&c.primitive())) {
-            let (k, l) = first_learnable(&o)?;
+            let (k, l, why) = representative(&o)?;
             // The learned case goes first; the others keep their order.
             o[..=k].rotate_right(1);
+            o[0].source = format!("{}{why}", o[0].source);
             learned.push(l);
         }
         ordered.push(o);
@@ -64,24 +65,48 @@ pub fn learn_skills(occurrences: &[Vec<Case>]) -> Result<Vec<Skill>> {
     skills_of(&ordered, &learned)
 }
 
-/// The index of the first of `cases` a TSR chain can be learned from, and that chain; the
-/// first case's error if none can.
-fn first_learnable(cases: &[Case]) -> Result<(usize, Learned)> {
-    let mut first_error = None;
+/// Which of `cases` (occurrences of one passage primitive) a TSR chain is learned from, that
+/// chain, and why it was chosen, in words. A chain is learned from each; one whose trajectory
+/// cannot be learned from (a pose deep in the scene, [`ExecuteError::Unusable`]) is left out,
+/// as a learner skips a bad take. Of the rest, the medoid of their passages' lengths (the one
+/// nearest to all the others in sum; the earliest on a tie, so the selected one where they
+/// agree): an interval identified too early learns the carry to the hub as a 40 cm passage
+/// (demonstration seed 4's Hang, beside 45 and 46 mm for the same user's others). The first
+/// case's error if no occurrence can be learned from.
+fn representative(cases: &[Case]) -> Result<(usize, Learned, String)> {
+    let mut left_out = Vec::new();
+    let mut learned = Vec::new();
     for (k, c) in cases.iter().enumerate() {
         match learn(c, &slhap_learning::tsr::LearnParams::default()) {
-            Ok(l) => return Ok((k, l)),
-            Err(ExecuteError::Unusable(m)) => {
-                first_error.get_or_insert(m);
+            Ok(l) => {
+                let inserting = c.primitive().starts_holding();
+                let length = crate::passage::Passage::of(&l.tsr, inserting).map_or(0.0, |p| p.length());
+                learned.push((k, l, length));
             }
+            Err(ExecuteError::Unusable(m)) => left_out.push(m),
+            Err(e) if k > 0 => left_out.push(e.to_string()),
             Err(e) => return Err(e),
         }
     }
-    Err(ExecuteError::Unusable(format!(
-        "{} (and none of its {} other occurrences can be learned from either)",
-        first_error.unwrap_or_else(|| "no demonstrated occurrence".into()),
-        cases.len().saturating_sub(1)
-    )))
+    let spread = |a: f64| learned.iter().map(|(_, _, b)| (a - b).abs()).sum::<f64>();
+    let best = (0..learned.len()).min_by(|&a, &b| spread(learned[a].2).total_cmp(&spread(learned[b].2)));
+    match best {
+        Some(i) => {
+            let lengths: Vec<String> = learned.iter().map(|(_, _, l)| format!("{:.1}", l * 1e3)).collect();
+            let mut why =
+                format!("; the medoid passage of {} learned occurrences of {} ({} mm)", learned.len(), cases.len(), lengths.join(", "));
+            if !left_out.is_empty() {
+                why += &format!("; left out: {}", left_out.join("; "));
+            }
+            let (k, l, _) = learned.swap_remove(i);
+            Ok((k, l, why))
+        }
+        None => Err(ExecuteError::Unusable(format!(
+            "{} (and none of its {} other occurrences can be learned from either)",
+            left_out.first().cloned().unwrap_or_else(|| "no demonstrated occurrence".into()),
+            cases.len().saturating_sub(1)
+        ))),
+    }
 }
 
 /// The skills of `occurrences` (see [`learn_skills`]) with the `learned` TSR chains of the

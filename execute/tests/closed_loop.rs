@@ -96,13 +96,14 @@ fn a_demonstration_pushed_into_the_stud_gives_way_to_the_next_occurrence() {
     let user = user1("unusable");
     let mut cases = occurrences(&user, &[Primitive::Screw], Source::Identified).unwrap();
     assert!(cases[0].len() >= 2, "{} occurrences of Screw", cases[0].len());
-    let second = cases[0][1].source.clone();
+    let first = cases[0][0].source.clone();
     // The selected occurrence's seated pose 10 mm down the stud: inside the hub.
     let bad = &mut cases[0][0];
     let last = bad.trajectory.len() - 1;
     bad.trajectory[last].translation.vector.z -= 0.010;
     let skills = slhap_execute::scenario::learn_skills(&cases).unwrap();
-    assert_eq!(skills[0].source, second);
+    assert!(!skills[0].source.starts_with(&first), "{}", skills[0].source);
+    assert!(cases[0][1..].iter().any(|c| skills[0].source.starts_with(&c.source)), "{}", skills[0].source);
     // With every occurrence unusable the error names the first and counts the others.
     for c in cases[0].iter_mut() {
         let last = c.trajectory.len() - 1;
