@@ -65,14 +65,22 @@ pub fn learn_skills(occurrences: &[Vec<Case>]) -> Result<Vec<Skill>> {
     skills_of(&ordered, &learned)
 }
 
-/// Which of `cases` (occurrences of one passage primitive) a TSR chain is learned from, that
-/// chain, and why it was chosen, in words. A chain is learned from each; one whose trajectory
-/// cannot be learned from (a pose deep in the scene, [`ExecuteError::Unusable`]) is left out,
-/// as a learner skips a bad take. Of the rest, the medoid of their passages' lengths (the one
-/// nearest to all the others in sum; the earliest on a tie, so the selected one where they
-/// agree): an interval identified too early learns the carry to the hub as a 40 cm passage
-/// (demonstration seed 4's Hang, beside 45 and 46 mm for the same user's others). The first
-/// case's error if no occurrence can be learned from.
+/// How far (a factor either way) a learned passage's length may be from the median of its
+/// primitive's occurrences and still count as the same passage: demonstrations of one insertion
+/// agree within tens of percent (36.7–44.9 mm for demonstration seed 4's Screw), an interval
+/// identified in the wrong place is off by a factor of ten or more (404 mm and 0.7 mm beside
+/// 46 mm, seeds 4 and 11).
+pub const PASSAGE_AGREEMENT: f64 = 2.0;
+
+/// Which of `cases` (occurrences of one passage primitive, the selected one first) a TSR chain
+/// is learned from, that chain, and why it was chosen, in words. A chain is learned from each;
+/// one whose trajectory cannot be learned from (a pose deep in the scene,
+/// [`ExecuteError::Unusable`]) is left out, as a learner skips a bad take. The first learned
+/// one is kept unless its passage's length is off the median of all learned ones by more than
+/// [`PASSAGE_AGREEMENT`]; then the occurrence nearest to that median is taken: an interval
+/// identified too early learns the carry to the hub as a 40 cm passage (demonstration seed 4's
+/// Hang, beside 46 mm for the same user's other two). The first case's error if no occurrence
+/// can be learned from.
 fn representative(cases: &[Case]) -> Result<(usize, Learned, String)> {
     let mut left_out = Vec::new();
     let mut learned = Vec::new();
@@ -88,13 +96,24 @@ fn representative(cases: &[Case]) -> Result<(usize, Learned, String)> {
             Err(e) => return Err(e),
         }
     }
-    let spread = |a: f64| learned.iter().map(|(_, _, b)| (a - b).abs()).sum::<f64>();
-    let best = (0..learned.len()).min_by(|&a, &b| spread(learned[a].2).total_cmp(&spread(learned[b].2)));
+    let mut sorted: Vec<f64> = learned.iter().map(|(_, _, l)| *l).collect();
+    sorted.sort_by(f64::total_cmp);
+    let median = match sorted.len() {
+        0 => 0.0,
+        n => (sorted[(n - 1) / 2] + sorted[n / 2]) / 2.0,
+    };
+    let agrees = |l: f64| l <= median * PASSAGE_AGREEMENT && l * PASSAGE_AGREEMENT >= median;
+    let off = |i: usize| (learned[i].2 - median).abs();
+    let best = match learned.first() {
+        Some((_, _, l)) if agrees(*l) => Some(0),
+        _ => (0..learned.len()).min_by(|&a, &b| off(a).total_cmp(&off(b))),
+    };
     match best {
         Some(i) => {
             let lengths: Vec<String> = learned.iter().map(|(_, _, l)| format!("{:.1}", l * 1e3)).collect();
+            let which = if i == 0 { "the first" } else { "nearest the median passage" };
             let mut why =
-                format!("; the medoid passage of {} learned occurrences of {} ({} mm)", learned.len(), cases.len(), lengths.join(", "));
+                format!("; {which} of {} learned occurrences of {} (passages {} mm)", learned.len(), cases.len(), lengths.join(", "));
             if !left_out.is_empty() {
                 why += &format!("; left out: {}", left_out.join("; "));
             }
