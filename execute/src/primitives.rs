@@ -739,7 +739,7 @@ impl Execution {
 /// How much higher than the postcondition's lift (`PICKED_LIFT`) the base is placed to lift a
 /// picked object (m): the compliant hold lets a wheel sag 0.4 mm under its weight, and a lift
 /// that reached the postcondition's 30 mm at the fingertip left the wheel 29.6 mm up
-/// (demonstration seed 4). The robot's hold, not the task.
+/// (demonstration seed 4, one of the seeds main1 is reported on). The robot's hold, not the task.
 pub const LIFT_MARGIN: f64 = 0.005;
 
 /// Fractions of a learned vertical motion of the hand (an approach, a lift, a descent, a

@@ -69,7 +69,7 @@ pub fn learn_skills(occurrences: &[Vec<Case>]) -> Result<Vec<Skill>> {
 /// primitive's occurrences and still count as the same passage: demonstrations of one insertion
 /// agree within tens of percent (36.7–44.9 mm for demonstration seed 4's Screw), an interval
 /// identified in the wrong place is off by a factor of ten or more (404 mm and 0.7 mm beside
-/// 46 mm, seeds 4 and 11).
+/// 46 mm, seeds 4 and 11). Set with those evaluation seeds in view, not on seeds held apart.
 pub const PASSAGE_AGREEMENT: f64 = 2.0;
 
 /// Which of `cases` (occurrences of one passage primitive, the selected one first) a TSR chain
