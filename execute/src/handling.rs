@@ -10,6 +10,9 @@ use crate::error::{ExecuteError, Result};
 use crate::skill::Case;
 use nalgebra::Isometry3;
 use serde::Serialize;
+use slhap_learning::tsr::bounds::AXIS_NAMES;
+use slhap_learning::tsr::frame_box::{CoordinateBox, coordinates_in_frame};
+use slhap_learning::tsr::{Bounds, Tsr};
 use slhap_sim::task::Primitive;
 
 /// How far (m) an object must have moved from where it rested at the start of the interval to
@@ -139,6 +142,10 @@ pub struct OccurrenceHandling {
 pub struct LearnedHandling {
     /// What the executor goes: each height's median over the occurrences that show it.
     pub chosen: Handling,
+    /// A put-down's goal region in its reference's frame: the TSR whose bounds Bw are the box
+    /// of the end poses of the occurrences that show their handling (where the demonstrator
+    /// left the object); `None` for the other primitives.
+    pub goal: Option<Tsr>,
     /// Each occurrence's, the selected trajectory's first.
     pub occurrences: Vec<OccurrenceHandling>,
 }
@@ -164,6 +171,16 @@ impl LearnedHandling {
             v.sort_by(f64::total_cmp);
             v.get(v.len() / 2).copied()
         };
+        let goal = match cases.first().map(Case::primitive) {
+            Some(Primitive::PutDownNut | Primitive::PutDownTire) => {
+                let ends: Vec<Isometry3<f64>> = (cases.iter().zip(&occurrences))
+                    .filter(|(_, o)| o.handling.is_some())
+                    .filter_map(|(c, _)| c.trajectory.last().copied())
+                    .collect();
+                Some(goal_region(&ends)?)
+            }
+            _ => None,
+        };
         let chosen = Handling {
             hold: median(|h| h.hold),
             approach: median(|h| h.approach),
@@ -172,8 +189,35 @@ impl LearnedHandling {
             descent: median(|h| h.descent),
             release: median(|h| h.release),
         };
-        Ok(LearnedHandling { chosen, occurrences })
+        Ok(LearnedHandling { chosen, goal, occurrences })
     }
+
+    /// The goal region in words (mm and degrees, in the reference's frame), for reports; empty
+    /// where none was learned.
+    pub fn describe_goal(&self) -> String {
+        let Some(g) = &self.goal else { return String::new() };
+        let shown = self.occurrences.iter().filter(|o| o.handling.is_some()).count();
+        let side = |i: usize, scale: f64| format!("{}:{:.1}..{:.1}", AXIS_NAMES[i], g.bw.axes[i][0] * scale, g.bw.axes[i][1] * scale);
+        let position: Vec<String> = (0..3).map(|i| side(i, 1e3)).collect();
+        let angles: Vec<String> = (3..6).map(|i| side(i, 1f64.to_degrees())).collect();
+        format!(
+            "goal region {} mm, {} ° in the reference's frame, the box of {shown} demonstrated end poses",
+            position.join(" "),
+            angles.join(" ")
+        )
+    }
+}
+
+/// The TSR of a put-down's goal (in the reference's frame, T0_w and Tw_e the identity): its
+/// bounds are the box of `ends`, the demonstrated end poses, angles on one branch of the circle
+/// as the TSR learner takes them. An error for no end pose.
+pub fn goal_region(ends: &[Isometry3<f64>]) -> Result<Tsr> {
+    let coords = coordinates_in_frame(&Isometry3::identity(), ends, None);
+    let b = CoordinateBox::of_unwrapped(&coords)
+        .ok_or_else(|| ExecuteError::invalid("no demonstrated end pose to learn a goal region from"))?;
+    let axes = std::array::from_fn(|i| [b.lo[i], b.hi[i]]);
+    let bw = Bounds::new(axes).map_err(|e| ExecuteError::invalid(format!("goal region: {e}")))?;
+    Ok(Tsr::new(Isometry3::identity(), Isometry3::identity(), bw))
 }
 
 #[cfg(test)]
@@ -220,6 +264,15 @@ mod tests {
         assert!((h.descent.unwrap() - 0.051).abs() < 1e-9, "{h:?}");
         assert!(h.release.unwrap() < 1e-9, "{h:?}");
         assert!((h.retreat.unwrap() - 0.060).abs() < 0.005, "{h:?}");
+        // A put-down's goal region is the box of where the demonstrations left the object: a
+        // pose inside stays, one outside goes to the nearest side.
+        let ends = [at(0.0), Isometry3::translation(0.1, 0.02, 0.001)];
+        let goal = goal_region(&ends).unwrap();
+        let inside = Isometry3::translation(0.05, 0.01, 0.0005);
+        assert!((goal.closest(&inside).translation.vector - inside.translation.vector).norm() < 1e-12);
+        let put = goal.closest(&Isometry3::translation(0.3, -0.1, 0.05)).translation.vector;
+        assert!((put - nalgebra::Vector3::new(0.1, 0.0, 0.001)).norm() < 1e-12, "{put}");
+        assert!(goal_region(&[]).is_err());
         // A pick-up whose object never moves teaches nothing.
         let still = vec![at(0.0); 10];
         let err = Handling::of_tracks(Primitive::PickUpNut, &still, &vec![Some(at(0.05)); 10]).unwrap_err();

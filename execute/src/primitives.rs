@@ -1,6 +1,7 @@
 //! The primitives executed by the youBot: pick-ups and put-downs of a nut or the wheel with the
 //! heights learned from their demonstrations (the hand's approach onto the object, the lift,
-//! the descent, the release and the retreat; [`Handling`]); Screw, Unscrew, Hang and Unhang
+//! the descent, the release and the retreat; [`Handling`]), a put-down into its learned goal
+//! region (`LearnedHandling::goal`); Screw, Unscrew, Hang and Unhang
 //! along the object path that CBiRRT plans with the learned TSR chain in the believed scene,
 //! taken and let go with their demonstrations' approach and retreat. The gripper comes down
 //! onto an object and leaves it straight along the vertical, since its open fingers straddle
@@ -12,7 +13,7 @@ use crate::collision::RobotChecker;
 use crate::drive::{gripper, reference, set_opening, track_arm, transition};
 use crate::feasibility::{SceneFeasibility, feasibility};
 use crate::grasp::{close_on, heading, knob_grasps, nut_grasps, raised};
-use crate::handling::Handling;
+use crate::handling::{Handling, LearnedHandling};
 use crate::passage::{Passage, clear_height};
 use crate::planning::{ROTATION_WEIGHT, space_for, step_for};
 use crate::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
@@ -519,13 +520,13 @@ impl Execution {
         &mut self,
         call: &PrimitiveCall,
         learned: Option<&LearnedTsr>,
-        handling: Option<&Handling>,
-        place: Option<&Isometry3<f64>>,
+        handling: Option<&LearnedHandling>,
+        start: Option<&Isometry3<f64>>,
     ) -> PrimitiveResult {
         let t0 = self.world.time();
         self.planning = 0.0;
         self.placed_rest = None;
-        let out = self.believe().and_then(|()| self.run_inner(call, learned, handling, place));
+        let out = self.believe().and_then(|()| self.run_inner(call, learned, handling, start));
         let sim_seconds = self.world.time() - t0;
         let (success, predicate, detail, failure, errors) = match out {
             Ok(o) => (o.holds, o.predicate, o.detail, if o.holds { None } else { Some(FailureClass::Contact) }, o.errors),
@@ -549,11 +550,12 @@ impl Execution {
         &mut self,
         call: &PrimitiveCall,
         learned: Option<&LearnedTsr>,
-        handling: Option<&Handling>,
-        place: Option<&Isometry3<f64>>,
+        learned_handling: Option<&LearnedHandling>,
+        start: Option<&Isometry3<f64>>,
     ) -> Result<Outcome, Failure> {
         let object = self.world.id(&call.target)?;
         let reference = self.world.id(&call.reference)?;
+        let handling = learned_handling.map(|h| &h.chosen);
         match call.primitive {
             Primitive::PickUpNut | Primitive::PickUpTire => {
                 let approach = learned_height(handling, call, "approach", |h| h.approach)?;
@@ -693,7 +695,18 @@ impl Execution {
                 })
             }
             Primitive::PutDownNut | Primitive::PutDownTire => {
-                let place = place.copied().ok_or_else(|| Failure::new(FailureClass::Ik, "no put-down pose"))?;
+                // Where the demonstrator put such objects down, relative to the perceived
+                // support: of the learned goal region, the pose nearest to where the object was
+                // seen at the start (the demonstrator, too, puts it back where it was if free).
+                let region = learned_handling.and_then(|h| h.goal.as_ref()).ok_or_else(|| {
+                    Failure::new(
+                        FailureClass::Ik,
+                        format!("no goal region was learned for {} (no demonstration of it was identified)", call.primitive.name()),
+                    )
+                })?;
+                let start = start.copied().ok_or_else(|| Failure::new(FailureClass::Ik, "the object was not seen at the start"))?;
+                let place = region.transformed(&self.believed(reference)?).closest(&start);
+                let moved = (place.translation.vector - start.translation.vector).norm();
                 let grasp = self.held_grasp(object, call.primitive.name())?;
                 let descent = learned_height(handling, call, "descent", |h| h.descent)?;
                 let release = learned_height(handling, call, "release", |h| h.release)?;
@@ -720,8 +733,9 @@ impl Execution {
                     holds: resting.holds,
                     predicate: predicate_name(call),
                     detail: format!(
-                        "{} (descent {:.1} mm of the learned {:.1}; let go {:.1} mm from the place, the learned release {:.1}; retreat {:.1} mm of the learned {:.1})",
+                        "{} (put down in the learned goal region {:.1} mm from where it was seen at the start; descent {:.1} mm of the learned {:.1}; let go {:.1} mm from the place, the learned release {:.1}; retreat {:.1} mm of the learned {:.1})",
                         resting.detail,
+                        moved * 1e3,
                         descent * f * 1e3,
                         descent * 1e3,
                         above * 1e3,

@@ -186,8 +186,8 @@ pub struct SceneRun {
 }
 
 /// Primitives executed one after another in one world: each with its learned skill (the TSR
-/// primitives) and, for a put-down, the object's pose when the world was made; after a
-/// failure the rest are listed as skipped.
+/// primitives) and, for a put-down, the object's pose when the world was made (which pose of
+/// the learned goal region it goes to); after a failure the rest are listed as skipped.
 pub struct Sequence<'a> {
     /// The execution.
     pub exec: Execution,
@@ -201,12 +201,12 @@ pub struct Sequence<'a> {
 
 impl<'a> Sequence<'a> {
     /// Starts in `world` with `skills`, planner seed `seed` and a sensor of `perception` seeded
-    /// from `seed` (its biases are this world's); each object's put-down place is where the
-    /// robot sees it at the start.
+    /// from `seed` (its biases are this world's); each object's start is where the robot sees
+    /// it then (a put-down goes to the pose of its learned goal region nearest to it).
     pub fn new(world: World, skills: &'a [Skill], seed: u64, perception: &PerceptionParams) -> Result<Sequence<'a>> {
         let sensor = Perception::new(*perception, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?;
         let mut exec = Execution::new(world, seed).map_err(|e| ExecuteError::invalid(e.to_string()))?.with_perception(sensor);
-        // Only what can be put down has a put-down place; fixed objects are not looked at.
+        // Only what can be put down has a start; fixed objects are not looked at.
         let starts = (0..exec.world.scene().objects.len())
             .map(|i| if exec.world.scene().objects[i].is_dynamic() { exec.seen(ObjectId(i)).ok() } else { None })
             .collect();
@@ -230,8 +230,8 @@ impl<'a> Sequence<'a> {
             return;
         }
         let skill = self.skills.iter().find(|s| s.call.primitive == call.primitive);
-        let place = self.exec.world.scene().id(&call.target).and_then(|i| self.starts[i.0]);
-        let r = self.exec.run(call, skill.and_then(|s| s.tsr.as_ref()), skill.map(|s| &s.handling.chosen), place.as_ref());
+        let start = self.exec.world.scene().id(&call.target).and_then(|i| self.starts[i.0]);
+        let r = self.exec.run(call, skill.and_then(|s| s.tsr.as_ref()), skill.map(|s| &s.handling), start.as_ref());
         self.results.push(r);
     }
 

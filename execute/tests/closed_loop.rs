@@ -34,12 +34,21 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
         assert!(!l.handling.occurrences.is_empty() && l.handling.occurrences.iter().all(|o| o.source.contains("identified")), "{l:?}");
         let h = &l.handling.chosen;
         let positive = |v: Option<f64>| v.is_some_and(|v| v > 0.005 && v < 0.5);
-        match &l.call[..l.call.find('(').unwrap_or(0)] {
+        let name = &l.call[..l.call.find('(').unwrap_or(0)];
+        assert_eq!(l.handling.goal.is_some(), name.starts_with("PutDown"), "{l:?}");
+        match name {
             "PickUpNut" | "PickUpTire" => {
                 assert!(positive(h.hold) && positive(h.approach) && positive(h.lift) && h.retreat.is_none(), "{l:?}")
             }
             "PutDownNut" | "PutDownTire" => {
-                assert!(h.hold.is_none() && positive(h.descent) && positive(h.retreat) && h.release.is_some(), "{l:?}")
+                assert!(h.hold.is_none() && positive(h.descent) && positive(h.retreat) && h.release.is_some(), "{l:?}");
+                // The goal region is where the demonstrations left the object on the table: a
+                // box on its 0.1 m high top (the table's origin is on the floor), a centimetre
+                // thick at most, no wider than the table.
+                let g = l.handling.goal.as_ref().unwrap_or_else(|| panic!("no goal region: {l:?}"));
+                let [z0, z1] = g.bw.axes[2];
+                assert!(z0 > 0.095 && z1 < 0.3 && z1 - z0 < 0.01, "{g:?}");
+                assert!(g.bw.axes[..2].iter().all(|[lo, hi]| hi - lo < 1.0), "{g:?}");
             }
             "Screw" | "Hang" => assert!(positive(h.retreat) && h.approach.is_none() && l.passage.is_some(), "{l:?}"),
             _ => assert!(positive(h.hold) && positive(h.approach) && h.retreat.is_none() && l.passage.is_some(), "{l:?}"),

@@ -110,7 +110,8 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
             None if TSR_PRIMITIVES.iter().any(|p| s.call.starts_with(p.name())) => "no passage".to_string(),
             None => String::new(),
         };
-        let hand = s.handling.chosen.describe();
+        let hand =
+            [s.handling.chosen.describe(), s.handling.describe_goal()].into_iter().filter(|d| !d.is_empty()).collect::<Vec<_>>().join("; ");
         let sep = if passage.is_empty() || hand.is_empty() { "" } else { "; " };
         println!("  {} from {}: {passage}{sep}{hand}", s.call, s.source);
         if !hand.is_empty() {
