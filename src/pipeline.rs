@@ -277,7 +277,10 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let skills = slhap_execute::scenario::skills_of(&occurrences, &learned)?;
     let bar = crate::progress::Bar::new(progress);
     let perception = slhap_sim::perception::PerceptionParams::default();
-    let runs = slhap_execute::validate::run_scenes(&scene, &skills, PIPELINE_PERTURBED + 1, seed, &perception, &|p| bar.report(p))?;
+    let runs =
+        slhap_execute::validate::run_scenes(&scene, &skills, &(0..=PIPELINE_PERTURBED).collect::<Vec<_>>(), seed, &perception, &|p| {
+            bar.report(p)
+        })?;
     drop(bar);
     let execution = slhap_execute::validate::summarise(&runs);
     // The learned command "add three nuts to the right hub" (taught in the

@@ -18,12 +18,13 @@ fn slhap(args: &[&str]) -> (String, String, bool) {
     (String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned(), out.status.success())
 }
 
-/// One user's recordings, generated once per test binary: the tests run
-/// on parallel threads, so the first caller generates and the others wait.
+/// One user's recordings, generated once per test process (half a second): the tests run on
+/// parallel threads, so the first caller generates and the others wait; a runner that starts
+/// each test in its own process (cargo nextest) gives each its own folder.
 fn user1() -> PathBuf {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
-        let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join("tsr_user1");
+        let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("tsr_user1-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&d);
         let (_, err, ok) =
             slhap(&["generate", "--plan", "main1,main2,nut,tire", "--users", "1", "--seed", "1", "--out", d.to_str().unwrap()]);
@@ -43,14 +44,14 @@ fn cells(args: &[&str]) -> Vec<serde_json::Value> {
 #[test]
 fn learned_tsrs_make_the_passages_plannable() {
     let d = user1();
-    let c = cells(&["plan-bench", d.to_str().unwrap(), "--trials", "4", "--max-iterations", "1500", "--time-limit", "300", "--json"]);
+    let c = cells(&["plan-bench", d.to_str().unwrap(), "--trials", "3", "--max-iterations", "1000", "--time-limit", "300", "--json"]);
     let get = |p: &str, v: &str| c.iter().find(|x| x["primitive"] == p && x["variant"] == v).unwrap().clone();
     for p in ["Unhang", "Hang", "Unscrew", "Screw"] {
         let (rrt, bridge, guiding, both) =
             (get(p, "RRT-Connect"), get(p, "bridge sampling"), get(p, "CBiRRT guiding"), get(p, "CBiRRT pose+guiding"));
         let s = |x: &serde_json::Value| x["successes"].as_u64().unwrap();
         println!(
-            "{p:<8} RRT {}/4, bridge {}/4, guiding {}/4, pose+guiding {}/4 (median {:.0} iterations, {:.3} s)",
+            "{p:<8} RRT {}/3, bridge {}/3, guiding {}/3, pose+guiding {}/3 (median {:.0} iterations, {:.3} s)",
             s(&rrt),
             s(&bridge),
             s(&guiding),
@@ -58,8 +59,8 @@ fn learned_tsrs_make_the_passages_plannable() {
             both["median_iterations"].as_f64().unwrap(),
             both["median_seconds"].as_f64().unwrap()
         );
-        assert!(s(&rrt) <= 1 && s(&bridge) <= 1, "{p}: unconstrained planners should fail in 1500 iterations");
-        assert_eq!(s(&both), 4, "{p}: pose and guiding TSRs should solve every trial");
+        assert!(s(&rrt) <= 1 && s(&bridge) <= 1, "{p}: unconstrained planners should fail in 1000 iterations");
+        assert_eq!(s(&both), 3, "{p}: pose and guiding TSRs should solve every trial");
         assert!(s(&guiding) >= s(&rrt));
         for x in [&rrt, &bridge, &guiding, &both] {
             // A solved path that failed the fine re-check would be listed

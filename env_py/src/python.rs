@@ -589,7 +589,7 @@ fn validate_json(
     .map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
     let perception = slhap_sim::perception::PerceptionParams::multiple(perception)
         .map_err(|e| PyValueError::new_err(format!("perception={perception}: {e}")))?;
-    let spec = ValidateSpec { source: Some(source), perturb, seed, command, main1, record, perception };
+    let spec = ValidateSpec { source: Some(source), perturb, only: Vec::new(), seed, command, main1, record, perception };
     let run = || -> Result<String, String> {
         let users = if paths.is_empty() {
             vec![default_user(1).map_err(|e| e.to_string())?]

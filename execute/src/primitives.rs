@@ -349,14 +349,14 @@ impl Execution {
         gripper(&mut self.world, false)?;
         self.held = None;
         let tip = self.commanded_tip()?;
-        self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, by * f))).map(|_| by * f)).map(|(h, _)| h)
+        self.reaching(&REACH_LADDER, |me, f| me.continue_path(&line(&tip, &raised(&tip, by * f))).map(|_| by * f)).map(|(h, _)| h)
     }
 
     /// Runs `attempt` with each fraction of [`REACH_LADDER`] in turn until one is not out of
     /// the arm's reach (an IK failure); returns its result and the fraction it took.
-    fn reaching<T>(&mut self, mut attempt: impl FnMut(&mut Self, f64) -> Result<T, Failure>) -> Result<(T, f64), Failure> {
+    fn reaching<T>(&mut self, ladder: &[f64], mut attempt: impl FnMut(&mut Self, f64) -> Result<T, Failure>) -> Result<(T, f64), Failure> {
         let mut last = None;
-        for f in REACH_LADDER {
+        for &f in ladder {
             match attempt(self, f) {
                 Err(e) if e.class == FailureClass::Ik => last = Some(e),
                 r => return r.map(|t| (t, f)),
@@ -571,12 +571,12 @@ impl Execution {
                     let g = seen * grasp.inverse();
                     line(&g, &raised(&g, floor_lift))
                 };
-                let (_, fa) = self.reaching(|me, f| me.grasp(object, approach * f, floor))?;
+                let (_, fa) = self.reaching(&REACH_LADDER, |me, f| me.grasp(object, approach * f, floor))?;
                 let tip = self.commanded_tip()?;
                 self.continue_or_placed(&line(&tip, &raised(&tip, floor_lift)))?;
                 let tip = self.commanded_tip()?;
                 let rest = (lift_by - floor_lift).max(0.0);
-                let higher = self.reaching(|me, f| me.continue_path(&line(&tip, &raised(&tip, rest * f))).map(|_| rest * f));
+                let higher = self.reaching(&REACH_LADDER, |me, f| me.continue_path(&line(&tip, &raised(&tip, rest * f))).map(|_| rest * f));
                 let lifted_by = floor_lift
                     + match higher {
                         Ok((h, _)) => h,
@@ -631,10 +631,16 @@ impl Execution {
                     }
                     _ => None,
                 };
-                let dense_path = |planned: &[Isometry3<f64>]| match &passage {
-                    Some(p) if is_nut => densify(&along_axis(planned, p, clear, inserting)),
+                // A nut's free part along the axis is FREE_MARGIN long, or the fraction `f` of it
+                // where the arm cannot follow all of it from one base pose: the base then moves
+                // between that part and the transition that reaches it (seed 000 sec. 6's "move
+                // the base between segments"), as a 5-joint arm pointing down reaches less the
+                // higher the hand. A wheel's path has no such part (see REACH_TOP).
+                let dense_path = |planned: &[Isometry3<f64>], f: f64| match &passage {
+                    Some(p) if is_nut => densify(&along_axis(planned, p, clear, inserting, FREE_MARGIN * f)),
                     _ => densify(planned),
                 };
+                let ladder: &[f64] = if is_nut { &REACH_LADDER } else { &REACH_LADDER[..1] };
                 // A nut's path starts at the demonstrated pose above the stud; a wheel's top
                 // part is left to the transition (see [`REACH_TOP`]).
                 let cut = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| -> Vec<Isometry3<f64>> {
@@ -646,11 +652,15 @@ impl Execution {
                     // planned again (the robot has not moved yet), up to PLAN_ATTEMPTS times.
                     let grasp = self.held_grasp(object, call.primitive.name())?;
                     let mut attempt = 0;
-                    let (objects, path) = loop {
+                    let ((objects, path), f) = loop {
                         attempt += 1;
-                        let objects = cut(&dense_path(&self.object_path(&feas, &l)?), &grasp);
-                        match self.place_object_path(object, &objects, &grasp, is_nut, is_nut) {
-                            Ok(p) => break (objects, p),
+                        let planned = self.object_path(&feas, &l)?;
+                        let placed = self.reaching(ladder, |me, f| {
+                            let objects = cut(&dense_path(&planned, f), &grasp);
+                            me.place_object_path(object, &objects, &grasp, is_nut, is_nut).map(|p| (objects, p))
+                        });
+                        match placed {
+                            Ok(r) => break r,
                             Err(e) if e.class == FailureClass::Ik && attempt < PLAN_ATTEMPTS => continue,
                             Err(e) => return Err(e),
                         }
@@ -659,17 +669,19 @@ impl Execution {
                     self.run_placed(&path)?;
                     let learned = learned_height(handling, call, "retreat", |h| h.retreat)?;
                     let gone = self.release_and_retreat(learned)?;
-                    used = format!("retreat {:.1} mm of the learned {:.1}", gone * 1e3, learned * 1e3);
+                    used = format!("{}retreat {:.1} mm of the learned {:.1}", free_part(is_nut, f), gone * 1e3, learned * 1e3);
                 } else {
                     let approach = learned_height(handling, call, "approach", |h| h.approach)?;
-                    let dense = dense_path(&self.object_path(&feas, &l)?);
-                    let cut = |grasp: &Isometry3<f64>| cut(&dense, grasp);
-                    let after = |grasp: &Isometry3<f64>| cut(grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    let (grasp, f) = self.reaching(|me, f| me.grasp(object, approach * f, after))?;
-                    used = format!("approach {:.1} mm of the learned {:.1}", approach * f * 1e3, approach * 1e3);
-                    end = cut(&grasp).last().copied();
+                    let planned = self.object_path(&feas, &l)?;
+                    // The approach and a nut's free part beyond the stud shrink together.
+                    let cut = |grasp: &Isometry3<f64>, f: f64| cut(&dense_path(&planned, f), grasp);
+                    let after = |grasp: &Isometry3<f64>, f: f64| cut(grasp, f).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
+                    let (grasp, f) =
+                        self.reaching(&REACH_LADDER, |me, f| me.grasp(object, approach * f, |g: &Isometry3<f64>| after(g, f)))?;
+                    used = format!("{}approach {:.1} mm of the learned {:.1}", free_part(is_nut, f), approach * f * 1e3, approach * 1e3);
+                    end = cut(&grasp, f).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
-                    tips.extend(cut(&grasp).iter().map(|o| o * grasp.inverse()));
+                    tips.extend(after(&grasp, f));
                     self.continue_or_placed(&densify(&tips))?;
                 }
                 self.world.step_for(SETTLE);
@@ -718,9 +730,9 @@ impl Execution {
                 // Each share of the descent with the IK's own turn of a nut first (a failure to
                 // place the base costs seconds), then with fixed turns.
                 let down = |f: f64| line(&raised(&at, descent * f), &at);
-                let (_, f) = match self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, false)) {
+                let (_, f) = match self.reaching(&REACH_LADDER, |me, f| me.run_object_path(object, &down(f), &grasp, nut, false)) {
                     Err(e) if e.class == FailureClass::Ik && nut => {
-                        self.reaching(|me, f| me.run_object_path(object, &down(f), &grasp, nut, true))?
+                        self.reaching(&REACH_LADDER, |me, f| me.run_object_path(object, &down(f), &grasp, nut, true))?
                     }
                     r => r?,
                 };
@@ -873,14 +885,14 @@ fn within_reach<'a>(objects: &'a [Isometry3<f64>], grasp: &Isometry3<f64>) -> &'
 /// whose demonstration ends in the passage goes on out along the axis to `clear` (the height
 /// where the nut has room again) and [`FREE_MARGIN`] beyond; an insertion that starts inside the
 /// passage is kept whole.
-fn along_axis(path: &[Isometry3<f64>], passage: &Passage, clear: Option<f64>, inserting: bool) -> Vec<Isometry3<f64>> {
+fn along_axis(path: &[Isometry3<f64>], passage: &Passage, clear: Option<f64>, inserting: bool, margin: f64) -> Vec<Isometry3<f64>> {
     let mut p: Vec<Isometry3<f64>> = path.to_vec();
     if !inserting {
         p.reverse();
     }
     let (first_on, rise) = match (p.iter().rposition(|o| passage.height(o) > passage.length()), clear) {
-        (Some(k), _) if k + 1 < p.len() && passage.open => (k + 1, FREE_MARGIN),
-        (_, Some(h)) if !inserting && !p.is_empty() => (0, (h + FREE_MARGIN - passage.height(&p[0])).max(FREE_MARGIN)),
+        (Some(k), _) if k + 1 < p.len() && passage.open => (k + 1, margin),
+        (_, Some(h)) if !inserting && !p.is_empty() => (0, (h + margin - passage.height(&p[0])).max(margin)),
         _ => return path.to_vec(),
     };
     // The nut's turn about its axis is free on the round post, and CBiRRT lets it wander; one
@@ -906,6 +918,16 @@ fn errors(pose: &Isometry3<f64>, want: &Isometry3<f64>) -> (f64, f64) {
     let d = (pose.translation.vector - want.translation.vector).norm();
     let (a, b) = (pose.rotation * Vector3::z(), want.rotation * Vector3::z());
     (d, a.angle(&b))
+}
+
+/// For a result's detail: how much of a nut's free part beyond the stud the robot went, where
+/// it went less than [`FREE_MARGIN`] (`f` of it); empty otherwise.
+fn free_part(is_nut: bool, f: f64) -> String {
+    if is_nut && f < 1.0 {
+        format!("free part beyond the stud {:.1} mm of {:.1}; ", FREE_MARGIN * f * 1e3, FREE_MARGIN * 1e3)
+    } else {
+        String::new()
+    }
 }
 
 /// The predicate a primitive is judged by, in words.
@@ -939,7 +961,7 @@ mod tests {
         // An insertion: the wandering part beyond the mouth becomes one line along the axis.
         let wander = Isometry3::translation(0.03, 0.0, 0.0) * on(0.09);
         let path = [wander, on(0.05), on(0.04), on(0.0)];
-        let out = along_axis(&path, &passage, None, true);
+        let out = along_axis(&path, &passage, None, true, FREE_MARGIN);
         assert_eq!(out.len(), 3);
         let top = stud.inverse() * out[0];
         assert!(top.translation.vector.xy().norm() < 1e-12, "{top:?}");
@@ -947,12 +969,12 @@ mod tests {
         // A removal whose demonstration ended 30 mm up goes on to where it has room (49 mm)
         // and FREE_MARGIN beyond.
         let cut = Passage { mouth: on(0.03), open: false, ..passage };
-        let out = along_axis(&[on(0.0), on(0.01), on(0.03)], &cut, Some(0.049), false);
+        let out = along_axis(&[on(0.0), on(0.01), on(0.03)], &cut, Some(0.049), false, FREE_MARGIN);
         assert_eq!(out.len(), 4);
         let end = stud.inverse() * out[3];
         assert!((end.translation.z - (0.049 + FREE_MARGIN)).abs() < 1e-12, "{end:?}");
         // An insertion that starts inside the passage is kept whole.
         let kept = [on(0.03), on(0.0)];
-        assert_eq!(along_axis(&kept, &passage, None, true), kept.to_vec());
+        assert_eq!(along_axis(&kept, &passage, None, true, FREE_MARGIN), kept.to_vec());
     }
 }

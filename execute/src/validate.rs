@@ -43,6 +43,9 @@ pub struct ValidateSpec {
     pub source: Option<Source>,
     /// Seeded perturbations besides the scene itself.
     pub perturb: usize,
+    /// Only these of the scenes (indices, 0 the scene itself), to run again one a report
+    /// named; empty: all of them.
+    pub only: Vec<usize>,
     /// Seed of the perturbations and the planners.
     pub seed: u64,
     /// Planner seeds (from `seed` on) for the taught command "add three nuts to the right hub".
@@ -62,7 +65,16 @@ impl Default for ValidateSpec {
     /// The identified intervals, the scene alone, seed 0, no command or main1, nothing recorded,
     /// the default perception.
     fn default() -> Self {
-        ValidateSpec { source: None, perturb: 0, seed: 0, command: 0, main1: 0, record: None, perception: PerceptionParams::default() }
+        ValidateSpec {
+            source: None,
+            perturb: 0,
+            only: Vec::new(),
+            seed: 0,
+            command: 0,
+            main1: 0,
+            record: None,
+            perception: PerceptionParams::default(),
+        }
     }
 }
 
@@ -193,23 +205,23 @@ pub fn summarise(runs: &[SceneRun]) -> Vec<PrimitiveSummary> {
         .collect()
 }
 
-/// Executes the nut episode and the wheel episode with `skills` in `scenes` scenes: `scene`
-/// itself and seeded perturbations of it, each episode in its own world, in parallel. A
-/// scene's run lists the nut episode's primitives, then the wheel's.
+/// Executes the nut episode and the wheel episode with `skills` in the scenes `indices`:
+/// `scene` itself (0) and seeded perturbations of it (1 on), each episode in its own world, in
+/// parallel. A scene's run lists the nut episode's primitives, then the wheel's.
 /// `seen` is the robot's perception, a sensor of it per episode seeded like its planners.
 pub fn run_scenes(
     scene: &Scene,
     skills: &[Skill],
-    scenes: usize,
+    indices: &[usize],
     seed: u64,
     seen: &PerceptionParams,
     progress: ProgressFn,
 ) -> Result<Vec<SceneRun>> {
-    let counter = Counter::new("executing episodes", 2 * scenes, progress);
-    let episodes: Vec<Result<SceneRun>> = (0..2 * scenes)
+    let counter = Counter::new("executing episodes", 2 * indices.len(), progress);
+    let episodes: Vec<Result<SceneRun>> = (0..2 * indices.len())
         .into_par_iter()
         .map(|j| {
-            let (i, wheel) = (j / 2, j % 2 == 1);
+            let (i, wheel) = (indices[j / 2], j % 2 == 1);
             let (p, s) = (perturbation(seed, i), seed.wrapping_add(i as u64));
             let out = run_episode(scene, skills, if wheel { Episode::Tire } else { Episode::Nut }, i, &p, s, seen);
             counter.inc();
@@ -258,8 +270,12 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     };
     let learning_seconds = t.elapsed().as_secs_f64();
     let scenes = spec.perturb + 1;
+    if let Some(i) = spec.only.iter().find(|i| **i >= scenes) {
+        crate::bail!("scene {i} is not one of the {scenes} scenes (0 to {})", scenes - 1);
+    }
+    let indices: Vec<usize> = if spec.only.is_empty() { (0..scenes).collect() } else { spec.only.clone() };
     let perception = spec.perception;
-    let runs = run_scenes(scene, &skills, scenes, spec.seed, &perception, progress)?;
+    let runs = run_scenes(scene, &skills, &indices, spec.seed, &perception, progress)?;
     let summary = summarise(&runs);
     let file = |name: &str, seed: u64| spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));
     let commands: Vec<CommandRun> = if spec.command > 0 {
@@ -291,7 +307,7 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     Ok(ValidationReport {
         scene: scene.name.clone(),
         seed: spec.seed,
-        scenes,
+        scenes: indices.len(),
         learned: skills
             .iter()
             .map(|s| LearnedSkill {

@@ -25,6 +25,10 @@ pub struct ValidateArgs {
     /// up to 5 cm).
     #[arg(long, default_value_t = 0)]
     perturb: usize,
+    /// Only these scenes, by the index the report gives them (0 the scene itself, up to
+    /// --perturb): to run a failure again. Default: all.
+    #[arg(long, value_delimiter = ',', value_name = "I,J,...")]
+    scenes: Vec<usize>,
     /// Seed of the perturbations and the planners.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -82,6 +86,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     let spec = ValidateSpec {
         source: Some(a.cases.source()?),
         perturb: a.perturb,
+        only: a.scenes.clone(),
         seed: a.seed,
         command: a.command,
         main1: a.main1,
