@@ -16,6 +16,9 @@ fn validate_refuses_bad_arguments() {
     let out = run(&["validate", "--perturb", "5000"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--perturb 5000"));
+    let out = run(&["validate", "--perturb", "3", "--scenes", "1,4"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--scenes 4: expected scene indices from 0 to --perturb (3)"));
     let out = run(&["validate", "--scene", "/nonexistent/scene.toml"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/scene.toml"));

@@ -21,7 +21,7 @@ use crate::skill::FREE_MARGIN;
 use crate::verdict::{Failure, FailureClass, PrimitiveResult};
 use nalgebra::{Isometry3, Translation3, Vector3};
 use slhap_learning::plan::{BridgeParams, PlannerParams, Variant as PlanVariant, plan_variant};
-use slhap_learning::tsr::LearnedTsr;
+use slhap_learning::tsr::{LearnedTsr, Tsr};
 use slhap_sim::ObjectId;
 use slhap_sim::World;
 use slhap_sim::perception::{Perception, PerceptionParams};
@@ -717,15 +717,16 @@ impl Execution {
                     )
                 })?;
                 let start = start.copied().ok_or_else(|| Failure::new(FailureClass::Ik, "the object was not seen at the start"))?;
-                let place = region.transformed(&self.believed(reference)?).closest(&start);
+                let region = region.transformed(&self.believed(reference)?);
+                let release = learned_height(handling, call, "release", |h| h.release)?;
+                // Where the object is let go, pushed out of the believed support if perception
+                // puts it a little in (the demonstrated release is within a millimetre of it);
+                // where something else stands there, the nearest free pose of the region.
+                let (place, at) = free_place(&self.world, &self.believed_feasibility(object)?, &region, &start, release)?;
                 let moved = (place.translation.vector - start.translation.vector).norm();
                 let grasp = self.held_grasp(object, call.primitive.name())?;
                 let descent = learned_height(handling, call, "descent", |h| h.descent)?;
-                let release = learned_height(handling, call, "release", |h| h.release)?;
                 let retreat = learned_height(handling, call, "retreat", |h| h.retreat)?;
-                // Where the object is let go, pushed out of the believed support if perception
-                // puts it a little in (the demonstrated release is within a millimetre of it).
-                let at = free_start(&self.world, &self.believed_feasibility(object)?, &raised(&place, release), "the put-down pose")?;
                 let nut = call.primitive == Primitive::PutDownNut;
                 // Each share of the descent with the IK's own turn of a nut first (a failure to
                 // place the base costs seconds), then with fixed turns.
@@ -812,6 +813,56 @@ fn free_start(world: &World, feas: &SceneFeasibility, start: &Isometry3<f64>, wh
             ),
         )),
     }
+}
+
+/// Spacing (m) of the positions of a goal region searched for a free put-down pose, where the
+/// one nearest to the object's start is taken (by another object put there), and the most
+/// per side of the region.
+pub const PLACE_STEP: f64 = 0.005;
+/// See [`PLACE_STEP`].
+pub const PLACE_GRID: usize = 41;
+
+/// The put-down pose in `region` (in the world) for an object seen at `start` and where it is
+/// let go, `release` above it ([`free_start`] in the believed scene `feas`): the region's pose
+/// nearest to `start`, else the nearest free one of a grid over the region's positions (its
+/// turn and height those of the first), as the demonstrator takes a free spot.
+fn free_place(
+    world: &World,
+    feas: &SceneFeasibility,
+    region: &Tsr,
+    start: &Isometry3<f64>,
+    release: f64,
+) -> Result<(Isometry3<f64>, Isometry3<f64>), Failure> {
+    let first = region.closest(start);
+    let at = |pose: &Isometry3<f64>| free_start(world, feas, &raised(pose, release), "the put-down pose");
+    let refused = match at(&first) {
+        Ok(a) => return Ok((first, a)),
+        Err(e) => e,
+    };
+    let d = region.bw.clamp(&region.displacement(&first).0);
+    let side = |i: usize| -> Vec<f64> {
+        let [lo, hi] = region.bw.axes[i];
+        if !(lo.is_finite() && hi.is_finite()) {
+            return vec![d[i]];
+        }
+        let n = (((hi - lo) / PLACE_STEP).ceil() as usize).clamp(1, PLACE_GRID - 1);
+        (0..=n).map(|k| lo + (hi - lo) * k as f64 / n as f64).collect()
+    };
+    let (xs, ys) = (side(0), side(1));
+    let mut grid: Vec<Isometry3<f64>> = xs
+        .iter()
+        .flat_map(|x| ys.iter().map(move |y| (*x, *y)))
+        .map(|(x, y)| region.pose_from_coordinates(&[x, y, d[2], d[3], d[4], d[5]]))
+        .collect();
+    let away = |p: &Isometry3<f64>| (p.translation.vector - first.translation.vector).norm();
+    grid.sort_by(|a, b| away(a).total_cmp(&away(b)));
+    let tried = grid.len();
+    for g in grid {
+        if let Ok(a) = at(&g) {
+            return Ok((g, a));
+        }
+    }
+    Err(Failure::new(refused.class, format!("{}; so is every other of {tried} poses of the learned goal region", refused.message)))
 }
 
 /// Steps of [`Execution::seated_on`]'s search up the reference's axis (m), and their number.

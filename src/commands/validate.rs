@@ -69,6 +69,9 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
             return Err(UsageError(format!("{name} {n}: expected at most 1000")).into());
         }
     }
+    if let Some(i) = a.scenes.iter().find(|i| **i > a.perturb) {
+        return Err(UsageError(format!("--scenes {i}: expected scene indices from 0 to --perturb ({})", a.perturb)).into());
+    }
     if let Some(d) = &a.record {
         if a.command == 0 && a.main1 == 0 {
             return Err(UsageError("--record: expected --command N or --main1 N too (it records their executions)".into()).into());
