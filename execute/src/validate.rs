@@ -243,6 +243,16 @@ pub fn run_scenes(
     Ok(runs)
 }
 
+/// The indices of the scenes a run with `perturb` perturbations executes: `only` (each at most
+/// `perturb`; an error starts with the first that is not), or all of them, 0 to `perturb`, if empty.
+pub fn scene_indices(perturb: usize, only: &[usize]) -> std::result::Result<Vec<usize>, String> {
+    match only.iter().find(|i| **i > perturb) {
+        Some(i) => Err(format!("{i}: expected scene indices from 0 to --perturb ({perturb})")),
+        None if only.is_empty() => Ok((0..=perturb).collect()),
+        None => Ok(only.to_vec()),
+    }
+}
+
 /// The closed loop: learns the passage skills from `user`'s recordings (identified intervals
 /// unless `spec.source` says otherwise) and executes them in `scene` as `spec` asks; returns
 /// the report. Errors are setup problems (no robot, no recording of main1, a file that cannot
@@ -254,6 +264,7 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     if let Some(d) = &spec.record {
         std::fs::create_dir_all(d).map_err(|source| crate::ExecuteError::Io { path: d.clone(), source })?;
     }
+    let indices = scene_indices(spec.perturb, &spec.only).map_err(|e| crate::ExecuteError::invalid(format!("scene {e}")))?;
     let t = std::time::Instant::now();
     let skills = learn_skills(&occurrences(user, &EPISODE_ORDER, spec.source.unwrap_or(Source::Identified))?)?;
     // main1 as the hierarchy learned from the user's narration of it executes it.
@@ -269,11 +280,6 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
         None
     };
     let learning_seconds = t.elapsed().as_secs_f64();
-    let scenes = spec.perturb + 1;
-    if let Some(i) = spec.only.iter().find(|i| **i >= scenes) {
-        crate::bail!("scene {i} is not one of the {scenes} scenes (0 to {})", scenes - 1);
-    }
-    let indices: Vec<usize> = if spec.only.is_empty() { (0..scenes).collect() } else { spec.only.clone() };
     let perception = spec.perception;
     let runs = run_scenes(scene, &skills, &indices, spec.seed, &perception, progress)?;
     let summary = summarise(&runs);

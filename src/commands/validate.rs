@@ -69,9 +69,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
             return Err(UsageError(format!("{name} {n}: expected at most 1000")).into());
         }
     }
-    if let Some(i) = a.scenes.iter().find(|i| **i > a.perturb) {
-        return Err(UsageError(format!("--scenes {i}: expected scene indices from 0 to --perturb ({})", a.perturb)).into());
-    }
+    slhap_execute::validate::scene_indices(a.perturb, &a.scenes).map_err(|e| UsageError(format!("--scenes {e}")))?;
     if let Some(d) = &a.record {
         if a.command == 0 && a.main1 == 0 {
             return Err(UsageError("--record: expected --command N or --main1 N too (it records their executions)".into()).into());
