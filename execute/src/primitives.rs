@@ -673,15 +673,19 @@ impl Execution {
                 } else {
                     let approach = learned_height(handling, call, "approach", |h| h.approach)?;
                     let planned = self.object_path(&feas, &l)?;
-                    // The approach and a nut's free part beyond the stud shrink together.
-                    let cut = |grasp: &Isometry3<f64>, f: f64| cut(&dense_path(&planned, f), grasp);
-                    let after = |grasp: &Isometry3<f64>, f: f64| cut(grasp, f).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    let (grasp, f) =
-                        self.reaching(&REACH_LADDER, |me, f| me.grasp(object, approach * f, |g: &Isometry3<f64>| after(g, f)))?;
+                    let after = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| {
+                        cut(dense, grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>()
+                    };
+                    // The approach and a nut's free part beyond the stud shrink together; the
+                    // path is densified once per fraction, not once per grasp tried.
+                    let ((grasp, dense), f) = self.reaching(&REACH_LADDER, |me, f| {
+                        let dense = dense_path(&planned, f);
+                        me.grasp(object, approach * f, |g: &Isometry3<f64>| after(&dense, g)).map(|g| (g, dense))
+                    })?;
                     used = format!("{}approach {:.1} mm of the learned {:.1}", free_part(is_nut, f), approach * f * 1e3, approach * 1e3);
-                    end = cut(&grasp, f).last().copied();
+                    end = cut(&dense, &grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
-                    tips.extend(after(&grasp, f));
+                    tips.extend(after(&dense, &grasp));
                     self.continue_or_placed(&densify(&tips))?;
                 }
                 self.world.step_for(SETTLE);
@@ -845,8 +849,11 @@ fn free_place(
         if !(lo.is_finite() && hi.is_finite()) {
             return vec![d[i]];
         }
-        let n = (((hi - lo) / PLACE_STEP).ceil() as usize).clamp(1, PLACE_GRID - 1);
-        (0..=n).map(|k| lo + (hi - lo) * k as f64 / n as f64).collect()
+        // A side narrower than a step is one position.
+        match (((hi - lo) / PLACE_STEP).ceil() as usize).min(PLACE_GRID - 1) {
+            0 => vec![lo],
+            n => (0..=n).map(|k| lo + (hi - lo) * k as f64 / n as f64).collect(),
+        }
     };
     let (xs, ys) = (side(0), side(1));
     let mut grid: Vec<Isometry3<f64>> = xs
@@ -997,9 +1004,32 @@ pub fn predicate_name(call: &PrimitiveCall) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use slhap_learning::tsr::Bounds;
 
     fn at(z: f64) -> Isometry3<f64> {
         Isometry3::translation(0.0, 0.0, z)
+    }
+
+    #[test]
+    fn a_put_down_whose_nearest_goal_pose_is_taken_goes_to_the_nearest_free_one() {
+        let world = World::new(&slhap_sim::Scene::default_scene().unwrap()).unwrap();
+        let (nut1, nut2) = (world.id("nut 1").unwrap(), world.id("nut 2").unwrap());
+        let feas = feasibility(&world, nut1).unwrap();
+        let spot = world.object_pose(nut2);
+        // A region from nut 2's spot 60 mm along x (the frame of nut 2), nut 1 coming from there.
+        let line = |x: f64| Bounds::new([[0.0, x], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2], [0.0; 2]]).unwrap();
+        let region = Tsr::new(spot, Isometry3::identity(), line(0.06));
+        let (place, at) = free_place(&world, &feas, &region, &spot, 0.0).unwrap();
+        let off = (spot.inverse() * place).translation.vector;
+        assert!(off.x > 0.01 && off.x < 0.03 && off.yz().norm() < 1e-9, "{off}");
+        let pushed = (at.translation.vector - place.translation.vector).norm();
+        assert!(pushed <= MAX_START_PUSH, "{off} pushed {pushed} {:?}", feas.scene.collision(&at).map(|h| h.depth));
+        // A free nearest pose is kept.
+        let free = spot * Isometry3::translation(0.06, 0.0, 0.0);
+        assert_eq!(free_place(&world, &feas, &region, &free, 0.0).unwrap().0, free);
+        // A region that is only the taken spot is refused, with what is in the way.
+        let err = free_place(&world, &feas, &Tsr::new(spot, Isometry3::identity(), line(0.0)), &spot, 0.0).unwrap_err();
+        assert!(err.message.contains("`nut 2`") && err.message.contains("every other of 1 poses"), "{}", err.message);
     }
 
     #[test]
