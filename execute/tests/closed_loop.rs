@@ -44,11 +44,11 @@ fn the_youbot_executes_the_learned_nut_and_wheel_primitives_in_perturbed_scenes(
                 assert!(h.hold.is_none() && positive(h.descent) && positive(h.retreat) && h.release.is_some(), "{l:?}");
                 // The goal region is where the demonstrations left the object on the table: a
                 // box on its 0.1 m high top (the table's origin is on the floor), a centimetre
-                // thick at most, no wider than the table.
+                // thick at most, within the 0.40 x 0.60 m top (the table's origin at its middle).
                 let g = l.handling.goal.as_ref().unwrap_or_else(|| panic!("no goal region: {l:?}"));
                 let [z0, z1] = g.bw.axes[2];
                 assert!(z0 > 0.095 && z1 < 0.3 && z1 - z0 < 0.01, "{g:?}");
-                assert!(g.bw.axes[..2].iter().all(|[lo, hi]| hi - lo < 1.0), "{g:?}");
+                assert!(g.bw.axes[..2].iter().zip([0.20, 0.30]).all(|([lo, hi], half)| -half <= *lo && *hi <= half), "{g:?}");
             }
             "Screw" | "Hang" => assert!(positive(h.retreat) && h.approach.is_none() && l.passage.is_some(), "{l:?}"),
             _ => assert!(positive(h.hold) && positive(h.approach) && h.retreat.is_none() && l.passage.is_some(), "{l:?}"),
