@@ -631,15 +631,20 @@ impl Execution {
                     }
                     _ => None,
                 };
-                // The free part beyond the learned mouth is FREE_MARGIN long, or the fraction `f`
-                // of it where the arm cannot follow all of it from one base pose: the base then
-                // moves between that part and the transition that reaches it (seed 000 sec. 6's
-                // "move the base between segments"), as a 5-joint arm pointing down reaches less
-                // the higher the hand. A nut's is a straight line along the axis (`along_axis`);
-                // a wheel's is kept as planned (`within_margin`).
+                // A nut's free part along the axis is FREE_MARGIN long, or the fraction `f` of it
+                // where the arm cannot follow all of it from one base pose: the base then moves
+                // between that part and the transition that reaches it (seed 000 sec. 6's "move
+                // the base between segments"), as a 5-joint arm pointing down reaches less the
+                // higher the hand. A wheel's path has no such part (see REACH_TOP).
                 let dense_path = |planned: &[Isometry3<f64>], f: f64| match &passage {
                     Some(p) if is_nut => densify(&along_axis(planned, p, clear, inserting, FREE_MARGIN * f)),
-                    p => within_margin(&densify(planned), p.as_ref(), FREE_MARGIN * f).to_vec(),
+                    _ => densify(planned),
+                };
+                let ladder: &[f64] = if is_nut { &REACH_LADDER } else { &REACH_LADDER[..1] };
+                // A nut's path starts at the demonstrated pose above the stud; a wheel's top
+                // part is left to the transition (see [`REACH_TOP`]).
+                let cut = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| -> Vec<Isometry3<f64>> {
+                    if is_nut { dense.to_vec() } else { within_reach(dense, grasp).to_vec() }
                 };
                 let (end, used);
                 if inserting {
@@ -650,8 +655,8 @@ impl Execution {
                     let ((objects, path), f) = loop {
                         attempt += 1;
                         let planned = self.object_path(&feas, &l)?;
-                        let placed = self.reaching(&REACH_LADDER, |me, f| {
-                            let objects = dense_path(&planned, f);
+                        let placed = self.reaching(ladder, |me, f| {
+                            let objects = cut(&dense_path(&planned, f), &grasp);
                             me.place_object_path(object, &objects, &grasp, is_nut, is_nut).map(|p| (objects, p))
                         });
                         match placed {
@@ -664,20 +669,21 @@ impl Execution {
                     self.run_placed(&path)?;
                     let learned = learned_height(handling, call, "retreat", |h| h.retreat)?;
                     let gone = self.release_and_retreat(learned)?;
-                    used = format!("{}retreat {:.1} mm of the learned {:.1}", free_part(f), gone * 1e3, learned * 1e3);
+                    used = format!("{}retreat {:.1} mm of the learned {:.1}", free_part(is_nut, f), gone * 1e3, learned * 1e3);
                 } else {
                     let approach = learned_height(handling, call, "approach", |h| h.approach)?;
                     let planned = self.object_path(&feas, &l)?;
-                    let after =
-                        |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| dense.iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>();
-                    // The approach and the free part beyond the stud shrink together; the
+                    let after = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| {
+                        cut(dense, grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>()
+                    };
+                    // The approach and a nut's free part beyond the stud shrink together; the
                     // path is densified once per fraction, not once per grasp tried.
                     let ((grasp, dense), f) = self.reaching(&REACH_LADDER, |me, f| {
                         let dense = dense_path(&planned, f);
                         me.grasp(object, approach * f, |g: &Isometry3<f64>| after(&dense, g)).map(|g| (g, dense))
                     })?;
-                    used = format!("{}approach {:.1} mm of the learned {:.1}", free_part(f), approach * f * 1e3, approach * 1e3);
-                    end = dense.last().copied();
+                    used = format!("{}approach {:.1} mm of the learned {:.1}", free_part(is_nut, f), approach * f * 1e3, approach * 1e3);
+                    end = cut(&dense, &grasp).last().copied();
                     let mut tips = vec![self.commanded_tip()?];
                     tips.extend(after(&dense, &grasp));
                     self.continue_or_placed(&densify(&tips))?;
@@ -913,15 +919,16 @@ fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isomet
     ks.into_iter().take(SPIN_TRIES).map(|(k, _, _)| turn(k)).collect()
 }
 
-/// The part of `objects` between the first and the last pose at most `margin` beyond
-/// `passage`'s learned mouth along its axis; all of it if there is no passage or no such pose.
-/// A wheel's path beyond that is in the learned chain's unbounded segments (the wheel is clear
-/// of the studs), and a 5-joint arm pointing down reaches too little up there, so it is left
-/// to the free-space transitions.
-fn within_margin<'a>(objects: &'a [Isometry3<f64>], passage: Option<&Passage>, margin: f64) -> &'a [Isometry3<f64>] {
-    let Some(p) = passage else { return objects };
-    let near = |o: &Isometry3<f64>| p.height(o) <= p.length() + margin;
-    match (objects.iter().position(near), objects.iter().rposition(near)) {
+/// Highest fingertip a wheel path is followed to (m): above it a 5-joint arm pointing down
+/// reaches too little, and the learned chains are unconstrained there anyway (the wheel is
+/// clear of the studs), so that part is left to the free-space transitions.
+pub const REACH_TOP: f64 = 0.165;
+
+/// The part of `objects` (held with grasp transform `grasp`) between the first and the last
+/// pose whose fingertip is at most [`REACH_TOP`] high; all of it if none is.
+fn within_reach<'a>(objects: &'a [Isometry3<f64>], grasp: &Isometry3<f64>) -> &'a [Isometry3<f64>] {
+    let low = |o: &Isometry3<f64>| (o * grasp.inverse()).translation.z <= REACH_TOP;
+    match (objects.iter().position(low), objects.iter().rposition(low)) {
         (Some(a), Some(b)) => &objects[a..=b],
         _ => objects,
     }
@@ -971,10 +978,14 @@ fn errors(pose: &Isometry3<f64>, want: &Isometry3<f64>) -> (f64, f64) {
     (d, a.angle(&b))
 }
 
-/// For a result's detail: how much of the free part beyond the stud the robot went, where it
-/// went less than [`FREE_MARGIN`] (`f` of it); empty otherwise.
-fn free_part(f: f64) -> String {
-    if f < 1.0 { format!("free part beyond the stud {:.1} mm of {:.1}; ", FREE_MARGIN * f * 1e3, FREE_MARGIN * 1e3) } else { String::new() }
+/// For a result's detail: how much of a nut's free part beyond the stud the robot went, where
+/// it went less than [`FREE_MARGIN`] (`f` of it); empty otherwise.
+fn free_part(is_nut: bool, f: f64) -> String {
+    if is_nut && f < 1.0 {
+        format!("free part beyond the stud {:.1} mm of {:.1}; ", FREE_MARGIN * f * 1e3, FREE_MARGIN * 1e3)
+    } else {
+        String::new()
+    }
 }
 
 /// The predicate a primitive is judged by, in words.
@@ -1046,23 +1057,5 @@ mod tests {
         // An insertion that starts inside the passage is kept whole.
         let kept = [on(0.03), on(0.0)];
         assert_eq!(along_axis(&kept, &passage, None, true, FREE_MARGIN), kept.to_vec());
-    }
-
-    #[test]
-    fn within_margin_keeps_a_wheel_path_up_to_the_margin_beyond_the_learned_mouth() {
-        let hub = Isometry3::translation(0.1, 0.2, 0.3);
-        let on = |z: f64| hub * at(z);
-        let up = nalgebra::Unit::new_normalize(Vector3::z());
-        // A passage learned 46 mm long up the studs.
-        let passage = Passage { deep: on(0.0), mouth: on(0.046), open: true, out: up };
-        // A Hang from 150 mm up: the part from 46 + 30 mm down is kept.
-        let path: Vec<_> = [0.15, 0.1, 0.074, 0.05, 0.02, 0.0].iter().map(|&z| on(z)).collect();
-        assert_eq!(within_margin(&path, Some(&passage), 0.03), &path[2..]);
-        // An Unhang the other way: up to the last pose within the margin.
-        let rev: Vec<_> = path.iter().rev().copied().collect();
-        assert_eq!(within_margin(&rev, Some(&passage), 0.03), &rev[..4]);
-        // No passage learned, or no pose near it: all of it.
-        assert_eq!(within_margin(&path, None, 0.03), &path[..]);
-        assert_eq!(within_margin(&path[..2], Some(&passage), 0.03), &path[..2]);
     }
 }
