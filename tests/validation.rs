@@ -182,7 +182,8 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
     // learned from identified demonstrations, screws a nut on through the wheel and off again,
     // puts it down, unhangs the wheel, does the same on the right hub and puts the wheel back
     // on the table: main1 end to end, each primitive judged by the physics.
-    // Planner seeds 0-2 (seeds the executor was tuned on; the note reports seeds 10-19).
+    // Planner seeds 0-2 on the default dataset, seeds the executor was tuned on: the closing
+    // notes report main1 on held-out demonstration seeds, each from its own dataset.
     let out = run(&["validate", "--main1", "3", "--json"]);
     assert!(out.status.success(), "slhap validate: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
