@@ -683,9 +683,10 @@ impl Execution {
                         me.grasp(object, approach * f, |g: &Isometry3<f64>| after(&dense, g)).map(|g| (g, dense))
                     })?;
                     used = format!("{}approach {:.1} mm of the learned {:.1}", free_part(is_nut, f), approach * f * 1e3, approach * 1e3);
-                    end = cut(&dense, &grasp).last().copied();
+                    let objects = cut(&dense, &grasp);
+                    end = objects.last().copied();
                     let mut tips = vec![self.commanded_tip()?];
-                    tips.extend(after(&dense, &grasp));
+                    tips.extend(objects.iter().map(|o| o * grasp.inverse()));
                     self.continue_or_placed(&densify(&tips))?;
                 }
                 self.world.step_for(SETTLE);
@@ -849,7 +850,7 @@ fn free_place(
         if !(lo.is_finite() && hi.is_finite()) {
             return vec![d[i]];
         }
-        // A side narrower than a step is one position.
+        // A side of zero width is one position (`ceil` of 0); any wider side has both its ends.
         match (((hi - lo) / PLACE_STEP).ceil() as usize).min(PLACE_GRID - 1) {
             0 => vec![lo],
             n => (0..=n).map(|k| lo + (hi - lo) * k as f64 / n as f64).collect(),
