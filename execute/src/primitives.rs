@@ -15,7 +15,7 @@ use crate::feasibility::{SceneFeasibility, feasibility};
 use crate::grasp::{close_on, heading, knob_grasps, nut_grasps, raised};
 use crate::handling::{Handling, LearnedHandling};
 use crate::passage::{Passage, clear_height};
-use crate::planning::{ROTATION_WEIGHT, space_for, step_for};
+use crate::planning::{CBIRRT_STEP, ROTATION_WEIGHT, space_for};
 use crate::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
 use crate::skill::FREE_MARGIN;
 use crate::verdict::{Failure, FailureClass, PrimitiveResult};
@@ -31,6 +31,10 @@ use std::collections::BTreeMap;
 
 /// Settling time after a primitive, before its predicate is checked (s).
 pub const SETTLE: f64 = 0.5;
+/// Longest wait after [`SETTLE`] for the object to come to rest (s): the demonstrator's own
+/// check lets a released part settle up to 1 s more, and a verdict taken while it still moves
+/// judges an instant of its motion rather than where the physics leaves it.
+pub const REST_WAIT: f64 = 1.0;
 /// Clearance of each open finger from the nut's flats as it descends on a nut (m).
 pub const NUT_CLEARANCE: f64 = 0.0015;
 /// Object paths planned for an insertion before its failure to be reachable is final.
@@ -341,6 +345,15 @@ impl Execution {
         }
     }
 
+    /// Lets the world run [`SETTLE`], then until `object` is at rest, at most [`REST_WAIT`] more.
+    fn settle(&mut self, object: ObjectId) {
+        self.world.step_for(SETTLE);
+        let end = self.world.time() + REST_WAIT;
+        while !self.world.is_at_rest(object) && self.world.time() < end {
+            self.world.step();
+        }
+    }
+
     /// Opens the gripper and retreats straight up by `by`, or by the fractions of it in
     /// [`REACH_LADDER`] where the arm, at the edge of its reach, cannot go that far from where
     /// the base stands: the transition to the next primitive plans from wherever the retreat ends.
@@ -474,7 +487,7 @@ impl Execution {
         let space = space_for(&learned.start, &learned.goal, ROTATION_WEIGHT)
             .map_err(|e| Failure::new(FailureClass::PlanningTimeOut, format!("{e:#}")))?;
         let mut params = PlannerParams { max_iterations: OBJECT_ITERATIONS, ..PlannerParams::default() };
-        params.extend.step = step_for(PlanVariant::PoseAndGuiding, &space);
+        params.extend.step = CBIRRT_STEP;
         let deadline = std::time::Instant::now() + std::time::Duration::from_secs_f64(OBJECT_TIME_LIMIT);
         let stop = || std::time::Instant::now() >= deadline;
         let seed = self.next_seed();
@@ -583,7 +596,7 @@ impl Execution {
                         Err(e) if e.class == FailureClass::Ik => 0.0,
                         Err(e) => return Err(e),
                     };
-                self.world.step_for(SETTLE);
+                self.settle(object);
                 let now = self.world.object_pose(object);
                 let lifted = now.translation.z - start.translation.z;
                 let held = self.world.held(object)?;
@@ -689,7 +702,7 @@ impl Execution {
                     tips.extend(objects.iter().map(|o| o * grasp.inverse()));
                     self.continue_or_placed(&densify(&tips))?;
                 }
-                self.world.step_for(SETTLE);
+                self.settle(object);
                 let now = self.world.object_pose(object);
                 let (on, word) = if is_nut {
                     (self.world.nut_seated(object, reference)?, "seated")
@@ -744,7 +757,7 @@ impl Execution {
                 };
                 let gone = self.release_and_retreat(retreat)?;
                 let above = (at.translation.vector - place.translation.vector).norm();
-                self.world.step_for(SETTLE);
+                self.settle(object);
                 let now = self.world.object_pose(object);
                 let resting = self.world.resting_on(object, reference)?;
                 Ok(Outcome {
