@@ -142,14 +142,7 @@ pub fn parse_variant(s: &str) -> Result<Variant, UsageError> {
 
 /// Parses `--perturb`.
 pub fn parse_perturb(s: &str) -> Result<Perturbation, UsageError> {
-    let moved = Perturbation { hub_shift: 0.10, hub_turn: 30f64.to_radians(), ..Perturbation::default() };
-    Ok(match s {
-        "none" => Perturbation::default(),
-        "moved" => moved,
-        "obstacle" => Perturbation { obstacle: true, ..Perturbation::default() },
-        "both" => Perturbation { obstacle: true, ..moved },
-        other => return Err(UsageError(format!("--perturb `{other}`: expected none, moved, obstacle or both"))),
-    })
+    Perturbation::named(s).ok_or_else(|| UsageError(format!("--perturb `{s}`: expected none, moved, obstacle or both")))
 }
 
 /// How the experiments are run: pool size, draws and seed (shared by `recommend --experiments` and `plot relevance`).
@@ -267,6 +260,26 @@ pub fn parse_plan_variant(s: &str) -> Result<PlanVariant, UsageError> {
         "bridge" => PlanVariant::BridgeSampling,
         "guiding" => PlanVariant::Guiding,
         "pose-guiding" => PlanVariant::PoseAndGuiding,
-        other => return Err(UsageError(format!("variant `{other}`: expected rrt-connect, bridge, guiding or pose-guiding"))),
+        "rrt-connect-waypoints" => PlanVariant::RrtConnectWaypoints,
+        "guiding-one-leg" => PlanVariant::GuidingOneLeg,
+        "pose-guiding-one-leg" => PlanVariant::PoseAndGuidingOneLeg,
+        other => {
+            return Err(UsageError(format!(
+                "variant `{other}`: expected rrt-connect, bridge, guiding, pose-guiding, rrt-connect-waypoints, guiding-one-leg or pose-guiding-one-leg"
+            )));
+        }
     })
+}
+
+/// Parses `--step`: a length in the planning metric (more than 0, at most 1) or `ompl` (OMPL's
+/// default RRT-Connect range, a fifth of each query's space).
+pub fn parse_step(s: &str) -> Result<slhap_execute::planning::Step, UsageError> {
+    use slhap_execute::planning::Step;
+    if s == "ompl" {
+        return Ok(Step::OmplRange);
+    }
+    match s.parse::<f64>() {
+        Ok(v) if v > 0.0 && v <= 1.0 => Ok(Step::Fixed(v)),
+        _ => Err(UsageError(format!("--step `{s}`: expected a length more than 0 and at most 1 (m and weighted rad), or `ompl`"))),
+    }
 }

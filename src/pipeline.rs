@@ -245,6 +245,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
         &cases,
         &learned,
         &slhap_learning::plan::Variant::ALL,
+        slhap_execute::planning::Step::default(),
         PIPELINE_TRIALS,
         PIPELINE_TIME_LIMIT,
         None,

@@ -183,6 +183,9 @@ fn bad_arguments_name_the_argument_and_what_was_expected() {
         (&["sim", "--scene", "builtin:nowhere"], "nowhere"),
         (&["inspect", "/nonexistent/file.mcap"], "/nonexistent/file.mcap"),
         (&["validate", "--perturb", "-2"], "--perturb"),
+        (&["plan-bench", "--step", "0"], "--step"),
+        (&["plan-bench", "--step", "fast"], "--step"),
+        (&["plan-bench", "--variants", "guiding,astar"], "astar"),
     ];
     for (args, named) in cases {
         let (code, err) = no_panic(&format!("{args:?}"), &slhap(args));

@@ -1,8 +1,9 @@
 //! Issue 5 acceptance on the demonstrator's recordings: TSRs learned from
 //! one identified demonstration per passage primitive; Table 1 (with an
 //! iteration budget instead of wall-clock time, so the outcome is the same
-//! on a loaded machine): unconstrained RRT-Connect and bridge sampling fail,
-//! CBiRRT with pose and guiding TSRs solves every trial, every solved path
+//! on a loaded machine; every row with the same step, issue 19): unconstrained
+//! RRT-Connect and bridge sampling fail, CBiRRT with pose and guiding TSRs
+//! solves every trial, the ablation rows are there and described, every solved path
 //! re-checks every 0.2 mm / 0.5° with no penetration over 0.1 mm; the TSRs
 //! carry over to a moved hub with an obstacle beside it; a colliding
 //! demonstration is refused naming the pose.
@@ -45,30 +46,47 @@ fn cells(args: &[&str]) -> Vec<serde_json::Value> {
 fn learned_tsrs_make_the_passages_plannable() {
     let d = user1();
     let c = cells(&["plan-bench", d.to_str().unwrap(), "--trials", "3", "--max-iterations", "1000", "--time-limit", "300", "--json"]);
-    let get = |p: &str, v: &str| c.iter().find(|x| x["primitive"] == p && x["variant"] == v).unwrap().clone();
+    let get = |p: &str, v: &str| c.iter().find(|x| x["primitive"] == p && x["variant"] == v).unwrap_or_else(|| panic!("{p} {v}")).clone();
+    // Each row's description, as issue 19 asks: one step for all, and the three choices.
+    let rows = [
+        ("RRT-Connect", "uniform", "none", false, false),
+        ("bridge sampling", "bridge", "none", false, false),
+        ("CBiRRT guiding", "uniform", "guiding", true, false),
+        ("CBiRRT pose+guiding", "uniform", "pose-and-guiding", true, false),
+        ("RRT-Connect waypoints", "uniform", "none", true, true),
+        ("CBiRRT guiding 1 leg", "uniform", "guiding", false, true),
+        ("CBiRRT pose+guid. 1 leg", "uniform", "pose-and-guiding", false, true),
+    ];
+    assert_eq!(c.len(), 4 * rows.len());
     for p in ["Unhang", "Hang", "Unscrew", "Screw"] {
-        let (rrt, bridge, guiding, both) =
-            (get(p, "RRT-Connect"), get(p, "bridge sampling"), get(p, "CBiRRT guiding"), get(p, "CBiRRT pose+guiding"));
-        let s = |x: &serde_json::Value| x["successes"].as_u64().unwrap();
-        println!(
-            "{p:<8} RRT {}/3, bridge {}/3, guiding {}/3, pose+guiding {}/3 (median {:.0} iterations, {:.3} s)",
-            s(&rrt),
-            s(&bridge),
-            s(&guiding),
-            s(&both),
-            both["median_iterations"].as_f64().unwrap(),
-            both["median_seconds"].as_f64().unwrap()
-        );
-        assert!(s(&rrt) <= 1 && s(&bridge) <= 1, "{p}: unconstrained planners should fail in 1000 iterations");
-        assert_eq!(s(&both), 3, "{p}: pose and guiding TSRs should solve every trial");
-        assert!(s(&guiding) >= s(&rrt));
-        for x in [&rrt, &bridge, &guiding, &both] {
-            // A solved path that failed the fine re-check would be listed
-            // as "Solved but ... deep".
+        let s = |v: &str| get(p, v)["successes"].as_u64().unwrap();
+        for (v, sampler, constraints, waypoints, ablation) in rows {
+            let x = get(p, v);
+            assert_eq!(x["step"]["fixed"], 0.05, "{p} {v}: every row steps 0.05");
+            assert_eq!((x["sampler"].as_str(), x["constraints"].as_str()), (Some(sampler), Some(constraints)), "{p} {v}");
+            assert_eq!((x["waypoints"].as_bool(), x["ablation"].as_bool()), (Some(waypoints), Some(ablation)), "{p} {v}");
+            // A solved path that failed the fine re-check would be listed as "Solved but ... deep".
             let outcomes = x["outcomes"].as_array().unwrap();
-            assert!(outcomes.iter().all(|o| !o[0].as_str().unwrap().contains("deep")), "{p}: {outcomes:?}");
+            assert!(outcomes.iter().all(|o| !o[0].as_str().unwrap().contains("deep")), "{p} {v}: {outcomes:?}");
             assert!(x["worst_recheck_depth"].as_f64().unwrap() <= 0.0001);
         }
+        println!(
+            "{p:<8} RRT {}/3, bridge {}/3, guiding {}/3, pose+guiding {}/3 (median {:.0} iterations); RRT through waypoints {}/3, guiding 1 leg {}/3, pose+guiding 1 leg {}/3",
+            s("RRT-Connect"),
+            s("bridge sampling"),
+            s("CBiRRT guiding"),
+            s("CBiRRT pose+guiding"),
+            get(p, "CBiRRT pose+guiding")["median_iterations"].as_f64().unwrap(),
+            s("RRT-Connect waypoints"),
+            s("CBiRRT guiding 1 leg"),
+            s("CBiRRT pose+guid. 1 leg"),
+        );
+        // With CBiRRT's step and 1000 iterations, the unconstrained planners fail and the
+        // learned TSRs with their waypoints solve every trial; the waypoints alone help.
+        assert!(s("RRT-Connect") <= 1 && s("bridge sampling") <= 1, "{p}: unconstrained planners should fail in 1000 iterations");
+        assert_eq!(s("CBiRRT pose+guiding"), 3, "{p}: pose and guiding TSRs should solve every trial");
+        assert!(s("CBiRRT guiding") >= s("RRT-Connect"));
+        assert!(s("RRT-Connect waypoints") >= s("RRT-Connect"), "{p}: the demonstrated waypoints should not hurt");
     }
 }
 

@@ -10,6 +10,7 @@
 pub mod args;
 pub mod core;
 pub mod error;
+mod passage;
 mod python;
 pub mod recording;
 pub mod robot;

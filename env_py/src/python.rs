@@ -40,7 +40,7 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 }
 
 /// Runs `f`, turning a panic into [`EnvError::Panic`].
-fn guarded<T>(f: impl FnOnce() -> Result<T, EnvError>) -> Result<T, EnvError> {
+pub(crate) fn guarded<T>(f: impl FnOnce() -> Result<T, EnvError>) -> Result<T, EnvError> {
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(r) => r,
         Err(p) => Err(EnvError::Panic(panic_message(p))),
@@ -621,6 +621,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyCore>()?;
     m.add_class::<PyVecCore>()?;
     m.add_class::<PyEpisodeRecorder>()?;
+    m.add_class::<crate::passage::PyPassageProblem>()?;
     m.add_function(wrap_pyfunction!(read_episode, m)?)?;
     m.add_function(wrap_pyfunction!(validate_json, m)?)?;
     m.add("ACTION_DIM", ACTION_DIM)?;

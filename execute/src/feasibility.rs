@@ -23,6 +23,21 @@ pub struct Perturbation {
     pub table_shift: [f64; 2],
 }
 
+impl Perturbation {
+    /// The named scene changes of `slhap plan-bench --perturb`: `none`; `moved` (the hub 10 cm
+    /// along x and turned 30°); `obstacle` (a box beside it); `both`. `None` for another name.
+    pub fn named(name: &str) -> Option<Perturbation> {
+        let moved = Perturbation { hub_shift: 0.10, hub_turn: 30f64.to_radians(), ..Perturbation::default() };
+        Some(match name {
+            "none" => Perturbation::default(),
+            "moved" => moved,
+            "obstacle" => Perturbation { obstacle: true, ..Perturbation::default() },
+            "both" => Perturbation { obstacle: true, ..moved },
+            _ => return None,
+        })
+    }
+}
+
 /// The world of `scene` with perturbation `p` applied to the hub of
 /// `reference` (the reference itself if it is a hub, else its parent):
 /// a box obstacle 20 cm beside the hub, the hub shifted in x and turned; the table moved with

@@ -37,6 +37,7 @@ pub mod held_start;
 pub mod initial_state;
 pub mod moves;
 pub mod passage;
+pub mod passage_problem;
 pub mod planning;
 pub mod primitives;
 pub mod reach;

@@ -77,34 +77,41 @@ pub fn fine_recheck(scene: &CollisionScene, path: &[Isometry3<f64>]) -> f64 {
 /// weighted rad).
 pub const CBIRRT_STEP: f64 = 0.05;
 
-/// The extension step of a variant, as in the implementations the seed
-/// compared: OMPL's RRT-Connect default range (a fifth of the space's
-/// extent) for the unconstrained planners, CBiRRT's default step length for
-/// the constrained ones.
-pub fn step_for(variant: PlanVariant, space: &Se3Space) -> f64 {
-    match variant {
-        PlanVariant::RrtConnect | PlanVariant::BridgeSampling => space.ompl_default_range(),
-        PlanVariant::Guiding | PlanVariant::PoseAndGuiding => CBIRRT_STEP,
+/// The extension step of a planning trial, the same for every variant of a table.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Step {
+    /// This length (config-space units: m and weighted rad).
+    Fixed(f64),
+    /// OMPL's default RRT-Connect range: a fifth of the planning space's extent (about 0.66 in a
+    /// passage query's space), for comparison with OMPL's planners as they ship.
+    OmplRange,
+}
+
+impl Step {
+    /// The step length in `space`.
+    pub fn length(self, space: &Se3Space) -> f64 {
+        match self {
+            Step::Fixed(s) => s,
+            Step::OmplRange => space.ompl_default_range(),
+        }
     }
 }
 
-/// Runs one trial of `variant` on a learned case in `world` (reference pose
-/// `reference`), with a wall-clock limit.
-#[allow(clippy::too_many_arguments)]
-pub fn trial(
-    world_feas: &SceneFeasibility,
-    learned: &LearnedTsr,
-    reference: &Isometry3<f64>,
-    variant: PlanVariant,
-    time_limit: f64,
-    max_iterations: Option<usize>,
-    seed: u64,
-) -> Result<Trial> {
+impl Default for Step {
+    /// CBiRRT's step, [`CBIRRT_STEP`].
+    fn default() -> Self {
+        Step::Fixed(CBIRRT_STEP)
+    }
+}
+
+/// The query of trial `seed` on a learned case in `world_feas` (reference pose `reference`):
+/// the learned chain mapped into the scene, with the demonstrated start and goal, the end that
+/// lies in free space (the start of an insertion, the goal of an extraction) moved by a seeded
+/// random offset of up to [`QUERY_OFFSET`], kept collision-free, so no trial is a straight drop
+/// down the passage; and its planning space.
+pub fn query(world_feas: &SceneFeasibility, learned: &LearnedTsr, reference: &Isometry3<f64>, seed: u64) -> Result<(LearnedTsr, Se3Space)> {
     let mut l = learned.transformed(reference);
-    // Each trial's query: the demonstrated start and goal, with the end that
-    // lies in free space (the start of an insertion, the goal of an
-    // extraction) moved by a seeded random offset of up to 5 cm, kept
-    // collision-free, so no trial is a straight drop down the passage.
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(seed ^ 0x5155_4552_59);
     let insertion = !world_feas.scene.collides(&l.start) && learned.guiding.first().is_some_and(|g| g.unbounded);
     for _ in 0..200 {
@@ -130,8 +137,26 @@ pub fn trial(
         }
     }
     let space = space_for(&l.start, &l.goal, ROTATION_WEIGHT)?;
+    Ok((l, space))
+}
+
+/// Runs one trial of `variant` on a learned case in `world` (reference pose
+/// `reference`) with extension step `step`, with a wall-clock limit: its [`query`] planned,
+/// a solved path re-checked with [`fine_recheck`].
+#[allow(clippy::too_many_arguments)]
+pub fn trial(
+    world_feas: &SceneFeasibility,
+    learned: &LearnedTsr,
+    reference: &Isometry3<f64>,
+    variant: PlanVariant,
+    step: Step,
+    time_limit: f64,
+    max_iterations: Option<usize>,
+    seed: u64,
+) -> Result<Trial> {
+    let (l, space) = query(world_feas, learned, reference, seed)?;
     let mut params = PlannerParams { max_iterations: max_iterations.unwrap_or(usize::MAX / 4), ..PlannerParams::default() };
-    params.extend.step = step_for(variant, &space);
+    params.extend.step = step.length(&space);
     let t = std::time::Instant::now();
     let deadline = t + std::time::Duration::from_secs_f64(time_limit);
     let stop = || std::time::Instant::now() >= deadline;

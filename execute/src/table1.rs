@@ -3,10 +3,10 @@
 
 use crate::error::{ExecuteError, Result};
 use crate::feasibility::{Perturbation, feasibility};
-use crate::planning::{Trial, trial};
+use crate::planning::{Step, Trial, trial};
 use crate::skill::{Case, Learned, planning_world};
 use rayon::prelude::*;
-use slhap_learning::plan::Variant as PlanVariant;
+use slhap_learning::plan::{Constraints, SamplerKind, Variant as PlanVariant};
 use slhap_sim::progress::{Counter, ProgressFn};
 
 /// The name of a planner variant in Table 1.
@@ -16,7 +16,15 @@ pub fn variant_name(v: PlanVariant) -> &'static str {
         PlanVariant::BridgeSampling => "bridge sampling",
         PlanVariant::Guiding => "CBiRRT guiding",
         PlanVariant::PoseAndGuiding => "CBiRRT pose+guiding",
+        PlanVariant::RrtConnectWaypoints => "RRT-Connect waypoints",
+        PlanVariant::GuidingOneLeg => "CBiRRT guiding 1 leg",
+        PlanVariant::PoseAndGuidingOneLeg => "CBiRRT pose+guid. 1 leg",
     }
+}
+
+/// The planner seed of trial `t` of a cell (also the seed of its query, `planning::query`).
+pub fn trial_seed(t: usize) -> u64 {
+    1000 + t as u64
 }
 
 /// One cell of Table 1.
@@ -26,6 +34,16 @@ pub struct Cell {
     pub primitive: String,
     /// Planner variant.
     pub variant: String,
+    /// Whether the row is one of seed 000's four or an ablation.
+    pub ablation: bool,
+    /// The extension step every variant of the table used.
+    pub step: Step,
+    /// Where its random targets came from.
+    pub sampler: SamplerKind,
+    /// Which learned TSRs constrained it.
+    pub constraints: Constraints,
+    /// Whether it planned one leg per segment through the demonstrated boundary poses.
+    pub waypoints: bool,
     /// Successful trials.
     pub successes: usize,
     /// Trials.
@@ -52,12 +70,13 @@ fn quantile(mut v: Vec<f64>, q: f64) -> f64 {
 }
 
 /// Table 1 of a set of cases, with their `learned` TSRs ([`learn_cases`]), under a
-/// perturbation; and the learning time per primitive.
+/// perturbation, every variant with extension step `step`; and the learning time per primitive.
 #[allow(clippy::too_many_arguments)]
 pub fn table1(
     cases: &[Case],
     learned: &[Learned],
     variants: &[PlanVariant],
+    step: Step,
     trials: usize,
     time_limit: f64,
     max_iterations: Option<usize>,
@@ -80,7 +99,7 @@ pub fn table1(
         .par_iter()
         .map(|&(c, v, t)| {
             let (f, r) = &worlds[c];
-            let out = trial(f, &learned[c].tsr, r, v, time_limit, max_iterations, 1000 + t as u64);
+            let out = trial(f, &learned[c].tsr, r, v, step, time_limit, max_iterations, trial_seed(t));
             counter.inc();
             out
         })
@@ -97,6 +116,11 @@ pub fn table1(
             cells.push(Cell {
                 primitive: c.primitive().name().into(),
                 variant: variant_name(v).into(),
+                ablation: !PlanVariant::ALL.contains(&v),
+                step,
+                sampler: v.sampler(),
+                constraints: v.constraints(),
+                waypoints: v.waypoints(),
                 successes: rs.iter().filter(|t| t.success).count(),
                 trials: rs.len(),
                 median_iterations: quantile(rs.iter().map(|t| t.iterations as f64).collect(), 0.5),

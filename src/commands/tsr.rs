@@ -3,7 +3,7 @@
 //! through the 1 mm passages with and without them).
 
 use crate::UsageError;
-use crate::args::{CaseArgs, parse_perturb, parse_plan_variant, parse_primitive};
+use crate::args::{CaseArgs, parse_perturb, parse_plan_variant, parse_primitive, parse_step};
 use clap::Args;
 use slhap_execute::skill::{self as pt, TSR_PRIMITIVES, learn_cases};
 use slhap_execute::table1::table1;
@@ -76,10 +76,15 @@ pub struct PlanBenchArgs {
     /// whatever the machine's load; default: none).
     #[arg(long)]
     max_iterations: Option<usize>,
-    /// Planner variants to run: rrt-connect, bridge, guiding, pose-guiding
-    /// (default: all four).
+    /// Planner variants to run: seed 000's rrt-connect, bridge, guiding, pose-guiding and the
+    /// ablations rrt-connect-waypoints, guiding-one-leg, pose-guiding-one-leg (default: all
+    /// seven).
     #[arg(long, value_delimiter = ',')]
     variants: Option<Vec<String>>,
+    /// Extension step of every variant (m and weighted rad), or `ompl` for OMPL's default
+    /// RRT-Connect range (a fifth of each query's space).
+    #[arg(long, default_value = "0.05")]
+    step: String,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -94,23 +99,27 @@ pub fn run_bench(a: PlanBenchArgs) -> anyhow::Result<()> {
         return Err(UsageError(format!("--time-limit {}: expected more than 0 and at most 600 s", a.time_limit)).into());
     }
     let perturb = parse_perturb(&a.perturb)?;
-    let cases = a.cases.cases(&TSR_PRIMITIVES)?;
+    let step = parse_step(&a.step)?;
     let variants: Vec<PlanVariant> = match &a.variants {
         Some(v) => v.iter().map(|s| parse_plan_variant(s)).collect::<Result<_, _>>()?,
-        None => PlanVariant::ALL.to_vec(),
+        None => PlanVariant::TABLE.to_vec(),
     };
+    let cases = a.cases.cases(&TSR_PRIMITIVES)?;
     let learned = learn_cases(&cases)?;
     let bar = crate::progress::Bar::new(!a.json);
-    let (cells, timings) = table1(&cases, &learned, &variants, a.trials, a.time_limit, a.max_iterations, &perturb, &|p| bar.report(p))?;
+    let (cells, timings) =
+        table1(&cases, &learned, &variants, step, a.trials, a.time_limit, a.max_iterations, &perturb, &|p| bar.report(p))?;
     drop(bar);
     if a.json {
         println!(
             "{}",
-            serde_json::to_string_pretty(&serde_json::json!({"perturbation": perturb, "cells": cells, "learning_seconds": timings}))?
+            serde_json::to_string_pretty(
+                &serde_json::json!({"perturbation": perturb, "step": step, "time_limit": a.time_limit, "cells": cells, "learning_seconds": timings})
+            )?
         );
         return Ok(());
     }
-    let title = format!("Table 1: {} trials, {} s limit, scene perturbation: {}", a.trials, a.time_limit, a.perturb);
+    let title = format!("Table 1: {} trials, {} s limit, step {}, scene perturbation: {}", a.trials, a.time_limit, a.step, a.perturb);
     print!("{}", crate::text::planning::table1_text(&cells, &timings, &title)?);
     Ok(())
 }

@@ -13,13 +13,13 @@ pub fn table1_text(cells: &[Cell], timings: &[(String, f64)], title: &str) -> Re
     }
     let prims: Vec<String> =
         TSR_PRIMITIVES.iter().map(|p| p.name().to_string()).filter(|p| cells.iter().any(|c| &c.primitive == p)).collect();
-    write!(out, "{:<21}", "planner")?;
+    write!(out, "{:<24}", "planner")?;
     for p in &prims {
         write!(out, " {:>18}", p)?;
     }
     writeln!(out)?;
-    for v in PlanVariant::ALL.into_iter().filter(|v| cells.iter().any(|c| c.variant == variant_name(*v))) {
-        write!(out, "{:<21}", variant_name(v))?;
+    for v in PlanVariant::TABLE.into_iter().filter(|v| cells.iter().any(|c| c.variant == variant_name(*v))) {
+        write!(out, "{:<24}", variant_name(v))?;
         for p in &prims {
             if let Some(c) = cells.iter().find(|c| &c.primitive == p && c.variant == variant_name(v)) {
                 write!(out, " {:>18}", format!("{}/{} {:.2}s", c.successes, c.trials, c.median_seconds))?;
@@ -40,7 +40,7 @@ pub fn table1_text(cells: &[Cell], timings: &[(String, f64)], title: &str) -> Re
         if c.successes > 0 || c.variant.starts_with("CBiRRT") {
             writeln!(
                 out,
-                "  {:<8} {:<20} median {:.3} s, 90th percentile {:.3} s",
+                "  {:<8} {:<24} median {:.3} s, 90th percentile {:.3} s",
                 c.primitive, c.variant, c.median_seconds, c.p90_seconds
             )?;
         }

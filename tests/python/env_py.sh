@@ -13,3 +13,8 @@ art="${CARGO_TARGET_DIR:-target}/test-artifacts/env_py"
 rm -rf "$art" && mkdir -p "$art"
 .venv/bin/python tests/python/test_env_py.py "$art"
 .venv/bin/python tests/python/test_mcap_layout.py "$art"/*/*.mcap
+# Issue 19: the passage planning problem through Python, and OMPL (PyPI) planning on it beside
+# `slhap plan-bench`, on one freshly generated user's recordings.
+slhap="${CARGO_TARGET_DIR:-target}/release/slhap"
+"$slhap" generate --plan main1,main2,nut,tire --users 1 --seed 1 --out "$art/user1" > /dev/null
+.venv/bin/python tests/python/test_table1_ompl.py "$art/user1" "$slhap"

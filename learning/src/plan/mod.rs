@@ -22,6 +22,7 @@ pub mod shortcut;
 pub mod space;
 pub mod tree;
 pub mod tsr_set;
+pub mod tsr_union;
 pub mod validity;
 pub mod variants;
 
@@ -37,5 +38,6 @@ pub use se3_space::Se3Space;
 pub use sequence::plan_through;
 pub use space::ConfigurationSpace;
 pub use tsr_set::TsrSet;
+pub use tsr_union::TsrUnion;
 pub use validity::{Counted, Validity};
-pub use variants::{Variant, leg_constraints, plan_variant};
+pub use variants::{Constraints, SamplerKind, Variant, leg_constraints, plan_variant};

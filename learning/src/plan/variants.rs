@@ -1,6 +1,11 @@
-//! The four planning variants of Table 1 (seed 000) for a free-flying object: RRT-Connect,
-//! RRT-Connect with bridge sampling, CBiRRT with the guiding TSRs, CBiRRT with pose and guiding
-//! TSRs. The guided variants plan one leg per segment through the demonstrated boundary poses.
+//! The planning variants of Table 1 (seed 000) for a free-flying object, all in one planner
+//! with one step, goal handling, iteration budget and collision checker, differing only in
+//! three choices ([`Variant::sampler`], [`Variant::constraints`], [`Variant::waypoints`]):
+//! the four rows of the seed (RRT-Connect, RRT-Connect with bridge sampling, CBiRRT with the
+//! guiding TSRs, CBiRRT with pose and guiding TSRs, the last two planning one leg per segment
+//! through the demonstrated boundary poses) and three ablation rows that take one piece of
+//! learning away at a time: RRT-Connect through the boundary poses, and each constrained
+//! variant as one leg without them.
 
 use nalgebra::Isometry3;
 use rand::SeedableRng;
@@ -16,6 +21,7 @@ use crate::plan::sampler::UniformSampler;
 use crate::plan::se3_space::Se3Space;
 use crate::plan::sequence::plan_through;
 use crate::plan::tsr_set::TsrSet;
+use crate::plan::tsr_union::TsrUnion;
 use crate::tsr::feasibility::Feasibility;
 use crate::tsr::learn::LearnedTsr;
 
@@ -26,15 +32,76 @@ pub enum Variant {
     RrtConnect,
     /// RRT-Connect with bridge-test samples and no constraint.
     BridgeSampling,
-    /// CBiRRT constrained by the guiding TSR of each segment.
+    /// CBiRRT constrained by the guiding TSR of each segment, one leg per segment.
     Guiding,
-    /// CBiRRT constrained by each segment's guiding TSR and the pose-constraint TSR.
+    /// CBiRRT constrained by each segment's guiding TSR and the pose-constraint TSR, one leg per
+    /// segment.
+    PoseAndGuiding,
+    /// Ablation: RRT-Connect with no constraint, one leg per segment through the demonstrated
+    /// boundary poses.
+    RrtConnectWaypoints,
+    /// Ablation: CBiRRT in one leg constrained to the union of the segments' guiding TSRs.
+    GuidingOneLeg,
+    /// Ablation: CBiRRT in one leg constrained to the union over segments of (guiding ∩ pose).
+    PoseAndGuidingOneLeg,
+}
+
+/// Where a variant's random targets come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SamplerKind {
+    /// Uniform over the planning space.
+    Uniform,
+    /// The bridge test's samples in narrow passages.
+    Bridge,
+}
+
+/// Which learned TSRs constrain a variant's motion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Constraints {
+    /// None.
+    None,
+    /// The guiding TSR of the segment.
+    Guiding,
+    /// The guiding TSR of the segment and the pose-constraint TSR.
     PoseAndGuiding,
 }
 
 impl Variant {
-    /// All four, in Table 1's order.
+    /// The four rows of seed 000's Table 1, in its order.
     pub const ALL: [Variant; 4] = [Variant::RrtConnect, Variant::BridgeSampling, Variant::Guiding, Variant::PoseAndGuiding];
+    /// The ablation rows.
+    pub const ABLATIONS: [Variant; 3] = [Variant::RrtConnectWaypoints, Variant::GuidingOneLeg, Variant::PoseAndGuidingOneLeg];
+    /// The seed's rows, then the ablations.
+    pub const TABLE: [Variant; 7] = [
+        Variant::RrtConnect,
+        Variant::BridgeSampling,
+        Variant::Guiding,
+        Variant::PoseAndGuiding,
+        Variant::RrtConnectWaypoints,
+        Variant::GuidingOneLeg,
+        Variant::PoseAndGuidingOneLeg,
+    ];
+
+    /// Where its random targets come from.
+    pub fn sampler(self) -> SamplerKind {
+        if self == Variant::BridgeSampling { SamplerKind::Bridge } else { SamplerKind::Uniform }
+    }
+
+    /// Which learned TSRs constrain it.
+    pub fn constraints(self) -> Constraints {
+        match self {
+            Variant::RrtConnect | Variant::BridgeSampling | Variant::RrtConnectWaypoints => Constraints::None,
+            Variant::Guiding | Variant::GuidingOneLeg => Constraints::Guiding,
+            Variant::PoseAndGuiding | Variant::PoseAndGuidingOneLeg => Constraints::PoseAndGuiding,
+        }
+    }
+
+    /// Whether it plans one leg per segment through the demonstrated boundary poses.
+    pub fn waypoints(self) -> bool {
+        matches!(self, Variant::Guiding | Variant::PoseAndGuiding | Variant::RrtConnectWaypoints)
+    }
 }
 
 /// The per-leg constraints of a guided variant: one `TsrSet` per segment.
@@ -67,30 +134,39 @@ pub fn plan_variant<F: Feasibility>(
 ) -> Result<PlanOutcome<Isometry3<f64>>, PlanError> {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (start, goal) = (&learned.start, &learned.goal);
-    match variant {
-        Variant::RrtConnect => {
+    let legs = match variant.constraints() {
+        // An unconstrained leg is an empty set, which the planners do not project onto.
+        Constraints::None => vec![TsrSet::new(vec![]); learned.guiding.len()],
+        c => leg_constraints(learned, c == Constraints::PoseAndGuiding),
+    };
+    if variant.waypoints() {
+        let mut points = Vec::with_capacity(legs.len() + 1);
+        points.push(*start);
+        points.extend(learned.waypoints.iter().copied());
+        points.push(*goal);
+        for k in 1..points.len().saturating_sub(1) {
+            // Only a waypoint on its legs' TSRs that is blocked here: one off them is refused.
+            let on_legs = [&legs[k - 1], &legs[k]].iter().all(|l| l.max_distance(&points[k]) <= params.constraint_tolerance);
+            if on_legs && !crate::plan::validity::Validity::state_free(feasibility, &points[k]) {
+                if let Some(p) = free_waypoint(space, feasibility, &legs[k - 1], &legs[k], &points[k], params, &mut rng) {
+                    points[k] = p;
+                }
+            }
+        }
+        return plan_through(space, feasibility, &legs, &points, &mut UniformSampler, params, should_stop, &mut rng);
+    }
+    match (variant.sampler(), variant.constraints()) {
+        (SamplerKind::Uniform, Constraints::None) => {
             plan_bidirectional(space, feasibility, &Unconstrained, &mut UniformSampler, start, goal, params, should_stop, &mut rng)
         }
-        Variant::BridgeSampling => {
+        (SamplerKind::Bridge, Constraints::None) => {
             let mut sampler = BridgeSampler::new(*bridge);
             plan_bidirectional(space, feasibility, &Unconstrained, &mut sampler, start, goal, params, should_stop, &mut rng)
         }
-        Variant::Guiding | Variant::PoseAndGuiding => {
-            let legs = leg_constraints(learned, variant == Variant::PoseAndGuiding);
-            let mut points = Vec::with_capacity(legs.len() + 1);
-            points.push(*start);
-            points.extend(learned.waypoints.iter().copied());
-            points.push(*goal);
-            for k in 1..points.len().saturating_sub(1) {
-                // Only a waypoint on its legs' TSRs that is blocked here: one off them is refused.
-                let on_legs = [&legs[k - 1], &legs[k]].iter().all(|l| l.max_distance(&points[k]) <= params.constraint_tolerance);
-                if on_legs && !crate::plan::validity::Validity::state_free(feasibility, &points[k]) {
-                    if let Some(p) = free_waypoint(space, feasibility, &legs[k - 1], &legs[k], &points[k], params, &mut rng) {
-                        points[k] = p;
-                    }
-                }
-            }
-            plan_through(space, feasibility, &legs, &points, &mut UniformSampler, params, should_stop, &mut rng)
+        // Every constrained variant samples uniformly (the seed's CBiRRT).
+        _ => {
+            let union = TsrUnion { sets: legs };
+            plan_bidirectional(space, feasibility, &union, &mut UniformSampler, start, goal, params, should_stop, &mut rng)
         }
     }
 }
@@ -188,6 +264,38 @@ mod tests {
         assert!(count(Variant::BridgeSampling) <= 1, "bridge solved {}", count(Variant::BridgeSampling));
         assert_eq!(count(Variant::Guiding), 10);
         assert_eq!(count(Variant::PoseAndGuiding), 10);
+    }
+
+    #[test]
+    fn ablation_rows_take_one_piece_of_learning_away() {
+        let (scene, learned) = learned();
+        let params = PlannerParams { max_iterations: 300, ..Default::default() };
+        let bridge = BridgeParams::default();
+        let plan = |v, seed| plan_variant(v, &space(), &scene, &learned, &params, &bridge, &|| false, seed).unwrap();
+        for seed in 0..5 {
+            // Through the waypoints without constraints: the path passes every boundary pose.
+            let out = plan(Variant::RrtConnectWaypoints, seed);
+            if let Some(path) = &out.path {
+                assert!(fine_recheck(path));
+                for w in &learned.waypoints {
+                    assert!(path.iter().any(|p| (p.translation.vector - w.translation.vector).norm() < 1e-12), "waypoint skipped");
+                }
+            }
+            // One leg under the union of the guiding TSRs: a chain with an unbounded (free)
+            // segment constrains nothing, so it is RRT-Connect itself, trial for trial.
+            if learned.guiding.iter().any(|g| g.tsr.bw.is_unbounded()) {
+                assert_eq!(plan(Variant::GuidingOneLeg, seed), plan(Variant::RrtConnect, seed));
+            }
+            // One leg under the union of (guiding ∩ pose): every pose keeps the pose constraint.
+            if let Some(path) = &plan(Variant::PoseAndGuidingOneLeg, seed).path {
+                assert!(fine_recheck(path));
+                assert!(path.iter().all(|p| learned.pose.tsr.distance(p) < 1e-6), "pose constraint kept");
+            }
+        }
+        for v in Variant::TABLE {
+            assert_eq!(Variant::ALL.contains(&v), !Variant::ABLATIONS.contains(&v));
+            assert_eq!(v.sampler() == SamplerKind::Bridge, v == Variant::BridgeSampling);
+        }
     }
 
     #[test]
