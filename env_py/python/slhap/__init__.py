@@ -11,7 +11,9 @@
 
 ``slhap.wrappers.RecordMcap(env, path)`` records episodes as MCAP files;
 ``slhap.read_mcap(file)`` reads one back as numpy arrays; ``slhap.validate(...)`` runs the
-closed loop (skills learned from demonstrations, executed by the youBot) and returns its report.
+closed loop (skills learned from demonstrations, executed by the youBot) and returns its report;
+``slhap.PassageProblem`` is a passage primitive's planning problem of Table 1 for outside
+planners (``env_py/bench/table1_ompl.py`` runs OMPL on it).
 """
 
 from __future__ import annotations
@@ -24,6 +26,7 @@ import gymnasium
 import numpy as np
 
 from . import _native, wrappers
+from ._native import PassageProblem
 from .envs import PrimitiveEnv, TireRotationEnv, YoubotReachEnv
 from .vector import PrimitiveVectorEnv, SlhapVectorEnv, TireRotationVectorEnv, YoubotReachVectorEnv
 
@@ -38,6 +41,7 @@ __all__ = [
     "TireRotationVectorEnv",
     "read_mcap",
     "validate",
+    "PassageProblem",
     "wrappers",
     "ENV_IDS",
 ]
