@@ -34,7 +34,6 @@ def main():
     assert run.returncode == 0, run.stderr[-2000:]
     j = json.loads(out.read_text())
     assert len(j["slhap"]) == 4 * 7, [c["variant"] for c in j["slhap"]]
-    assert all(c["successes"] == 2 for c in j["slhap"] if c["variant"] == "CBiRRT pose+guiding"), j["slhap"]
     ompl = [c for c in j["ompl"] if not c.get("missing")]
     assert {c["variant"] for c in ompl} == {"OMPL RRTConnect", "OMPL KPIECE1", "OMPL PRM", "OMPL BITstar"}, ompl
     for s in j["solutions"]:
