@@ -222,6 +222,7 @@ def main(argv=None):
     ap.add_argument("--slhap", default=os.environ.get("SLHAP", "target/release/slhap"), help="the slhap binary")
     ap.add_argument("--agreement", type=int, default=1000, help="random poses for the is_valid agreement check")
     ap.add_argument("--json", type=Path, help="write every cell and solution here")
+    ap.add_argument("--no-slhap", action="store_true", help="OMPL's rows only (no plan-bench run)")
     a = ap.parse_args(argv)
     if a.trials < 1 or a.time_limit <= 0:
         ap.error("--trials must be at least 1 and --time-limit more than 0")
@@ -242,7 +243,7 @@ def main(argv=None):
     problems = {p: native.PassageProblem([str(data)], p) for p in prims}
     checks = {p: agreement(problems[p], a.agreement) for p in prims} if a.agreement else {}
     t = time.perf_counter()
-    ours = [c for c in slhap_rows(a.slhap, data, a.trials, a.time_limit) if c["primitive"] in prims]
+    ours = [] if a.no_slhap else [c for c in slhap_rows(a.slhap, data, a.trials, a.time_limit) if c["primitive"] in prims]
     ours_s = time.perf_counter() - t
     t = time.perf_counter()
     theirs, solutions = ompl_rows(problems, [p for p in a.planners.split(",") if p], a.trials, a.time_limit, range_)
@@ -250,7 +251,8 @@ def main(argv=None):
     print(f"Table 1: {a.trials} trials, {a.time_limit} s limit per trial; slhap's rows step 0.05, OMPL's range "
           f"{'their default' if range_ is None else range_}; a success passes the fine re-check (≤ {MAX_DEPTH_MM} mm)")
     print(table(ours + theirs))
-    print(f"slhap plan-bench {ours_s:.0f} s (its trials on every core), OMPL {theirs_s:.0f} s (one trial at a time)")
+    threads = os.environ.get("RAYON_NUM_THREADS", "every core")
+    print(f"slhap plan-bench {ours_s:.0f} s (its trials on {threads} threads), OMPL {theirs_s:.0f} s (one trial at a time)")
     rejected = [s for s in solutions if not s["accepted"]]
     print(f"OMPL solutions returned: {len(solutions)}, rejected by the fine re-check: {len(rejected)}")
     for p, (bad, collided) in checks.items():
