@@ -10,7 +10,9 @@
 pub mod args;
 pub mod core;
 pub mod error;
+mod guard;
 mod passage;
+mod pose;
 mod python;
 pub mod recording;
 pub mod robot;

@@ -5,33 +5,16 @@
 //! are `[x, y, z, qx, qy, qz, qw]` (m; a unit quaternion, normalised on the way in).
 
 use crate::error::EnvError;
-use crate::python::guarded;
-use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+use crate::guard::guarded;
+use crate::pose::{numbers, path_of, pose_of};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use slhap_execute::feasibility::Perturbation;
 use slhap_execute::passage_problem::{PassageProblem, PassageQuery};
 use slhap_execute::skill::{Source, TSR_PRIMITIVES, cases, learn_cases};
+use slhap_execute::validate::chosen_user;
 use std::path::PathBuf;
-
-/// A pose from 7 numbers, or an error naming `what`.
-fn pose_of(what: &str, v: &[f64]) -> Result<Isometry3<f64>, EnvError> {
-    if v.len() != 7 || v.iter().any(|x| !x.is_finite()) {
-        return Err(EnvError::arg(what, format!("expected 7 finite numbers [x, y, z, qx, qy, qz, qw], got {v:?}")));
-    }
-    let q = Quaternion::new(v[6], v[3], v[4], v[5]);
-    if q.norm() < 1e-9 {
-        return Err(EnvError::arg(what, "the quaternion is zero"));
-    }
-    Ok(Isometry3::from_parts(Translation3::new(v[0], v[1], v[2]), UnitQuaternion::from_quaternion(q)))
-}
-
-/// 7 numbers of a pose.
-fn numbers(p: &Isometry3<f64>) -> [f64; 7] {
-    let (t, q) = (p.translation.vector, p.rotation.quaternion());
-    [t.x, t.y, t.z, q.i, q.j, q.k, q.w]
-}
 
 fn value_error(e: EnvError) -> PyErr {
     PyValueError::new_err(e.to_string())
@@ -52,7 +35,8 @@ impl PyPassageProblem {
 #[pymethods]
 impl PyPassageProblem {
     /// Learns `primitive`'s TSR chain (Unhang, Hang, Unscrew or Screw) from the recordings at
-    /// `paths` (files or folders; the first user, or `user`), from its `source` interval
+    /// `paths` (files or folders; the first user, or `user`; none: user 1 of a fresh default
+    /// dataset), from its `source` interval
     /// (`identified` or `ground-truth`), in the scene changed by `perturb` (`none`, `moved`,
     /// `obstacle` or `both`). The GIL is released while it learns.
     #[new]
@@ -65,20 +49,10 @@ impl PyPassageProblem {
             .ok_or_else(|| PyValueError::new_err(format!("perturb={perturb:?}: expected 'none', 'moved', 'obstacle' or 'both'")))?;
         let source = Source::parse(source)
             .ok_or_else(|| PyValueError::new_err(format!("source={source:?}: expected 'identified' or 'ground-truth'")))?;
-        if paths.is_empty() {
-            return Err(PyValueError::new_err("paths: expected at least one recording file or folder"));
-        }
         let inner = py
             .detach(|| {
                 guarded(|| {
-                    let users = slhap_recorder::load_users_at(&paths).map_err(|e| EnvError::arg("paths", e.to_string()))?;
-                    let chosen = match &user {
-                        Some(u) => users
-                            .into_iter()
-                            .find(|x| &x.user == u)
-                            .ok_or_else(|| EnvError::arg("user", format!("no recordings by {u:?}")))?,
-                        None => users.into_iter().next().ok_or_else(|| EnvError::arg("paths", "no recordings found"))?,
-                    };
+                    let chosen = chosen_user(&paths, user.as_deref()).map_err(|e| EnvError::arg("paths", e.to_string()))?;
                     let case = cases(&chosen, &[prim], source).map_err(|e| EnvError::arg("paths", e.to_string()))?.remove(0);
                     let learned = learn_cases(std::slice::from_ref(&case)).map_err(|e| EnvError::arg("paths", e.to_string()))?.remove(0);
                     PassageProblem::new(&case, &learned, &perturbation).map_err(|e| EnvError::arg("perturb", e.to_string()))
@@ -114,8 +88,8 @@ impl PyPassageProblem {
         let d = PyDict::new(py);
         d.set_item("start", numbers(&q.learned.start))?;
         d.set_item("goal", numbers(&q.learned.goal))?;
-        d.set_item("low", [q.lo.x, q.lo.y, q.lo.z])?;
-        d.set_item("high", [q.hi.x, q.hi.y, q.hi.z])?;
+        d.set_item("low", [q.space.lo.x, q.space.lo.y, q.space.lo.z])?;
+        d.set_item("high", [q.space.hi.x, q.space.hi.y, q.space.hi.z])?;
         d.set_item("waypoints", q.learned.waypoints.iter().map(numbers).collect::<Vec<_>>())?;
         d.set_item("tsr_chain", serde_json::to_string(&q.learned).map_err(|e| PyValueError::new_err(e.to_string()))?)?;
         Ok(d)
@@ -137,8 +111,7 @@ impl PyPassageProblem {
     /// The deepest penetration (m) of `path` (a list of poses) in the fine re-check, sampled
     /// every 0.2 mm and 0.5° along each edge.
     fn recheck_depth(&self, py: Python<'_>, path: Vec<Vec<f64>>) -> PyResult<f64> {
-        let path: Vec<Isometry3<f64>> =
-            path.iter().enumerate().map(|(i, p)| pose_of(&format!("path[{i}]"), p)).collect::<Result<_, _>>().map_err(value_error)?;
+        let path = path_of("path", &path).map_err(value_error)?;
         py.detach(|| guarded(|| Ok(self.inner.recheck_depth(&path)))).map_err(value_error)
     }
 
@@ -146,8 +119,7 @@ impl PyPassageProblem {
     /// start to its goal, at most 0.1 mm deep in the fine re-check), else why not.
     fn check_solution(&self, py: Python<'_>, trial: usize, path: Vec<Vec<f64>>) -> PyResult<Option<String>> {
         let q = self.query_of(trial)?;
-        let path: Vec<Isometry3<f64>> =
-            path.iter().enumerate().map(|(i, p)| pose_of(&format!("path[{i}]"), p)).collect::<Result<_, _>>().map_err(value_error)?;
+        let path = path_of("path", &path).map_err(value_error)?;
         py.detach(|| guarded(|| Ok(self.inner.accepts(&q, &path).err().map(|e| e.to_string())))).map_err(value_error)
     }
 }

@@ -6,6 +6,8 @@
 use crate::args::{EnvArgs, EnvKind};
 use crate::core::{EnvCore, GOAL_DIM, ROBOT_OBS, StepOutcome};
 use crate::error::EnvError;
+use crate::guard::{guarded, panic_message, payload_text};
+use crate::pose::numbers;
 use crate::recording::EpisodeRecorder;
 use crate::robot::ACTION_DIM;
 use numpy::{PyArray1, PyArrayMethods};
@@ -22,28 +24,6 @@ fn to_py(e: EnvError) -> PyErr {
     match e {
         EnvError::Argument { .. } | EnvError::Action(_) => PyValueError::new_err(e.to_string()),
         _ => PyRuntimeError::new_err(e.to_string()),
-    }
-}
-
-fn payload_text(p: &(dyn std::any::Any + Send)) -> String {
-    if let Some(s) = p.downcast_ref::<&str>() {
-        s.to_string()
-    } else if let Some(s) = p.downcast_ref::<String>() {
-        s.clone()
-    } else {
-        "unknown panic".into()
-    }
-}
-
-fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
-    payload_text(p.as_ref())
-}
-
-/// Runs `f`, turning a panic into [`EnvError::Panic`].
-pub(crate) fn guarded<T>(f: impl FnOnce() -> Result<T, EnvError>) -> Result<T, EnvError> {
-    match catch_unwind(AssertUnwindSafe(f)) {
-        Ok(r) => r,
-        Err(p) => Err(EnvError::Panic(panic_message(p))),
     }
 }
 
@@ -494,23 +474,8 @@ fn read_episode<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
     let d = PyDict::new(py);
     d.set_item("frame_names", demo.frame_names.clone())?;
     d.set_item("time", demo.frames.iter().map(|f| f.time).collect::<Vec<_>>())?;
-    let poses: Vec<Vec<[f64; 7]>> = demo
-        .frames
-        .iter()
-        .map(|f| {
-            f.poses
-                .iter()
-                .map(|p| match p {
-                    Some(p) => {
-                        let t = p.translation.vector;
-                        let q = p.rotation.quaternion();
-                        [t.x, t.y, t.z, q.i, q.j, q.k, q.w]
-                    }
-                    None => [f64::NAN; 7],
-                })
-                .collect()
-        })
-        .collect();
+    let poses: Vec<Vec<[f64; 7]>> =
+        demo.frames.iter().map(|f| f.poses.iter().map(|p| p.as_ref().map_or([f64::NAN; 7], numbers)).collect()).collect();
     d.set_item("poses", poses)?;
     d.set_item("joint_names", demo.joint_states.first().map(|j| j.names.clone()).unwrap_or_default())?;
     d.set_item("joint_positions", demo.joint_states.iter().map(|j| j.positions.clone()).collect::<Vec<_>>())?;
@@ -573,7 +538,7 @@ fn validate_json(
     perception: f64,
 ) -> PyResult<String> {
     use slhap_execute::skill::Source;
-    use slhap_execute::validate::{ValidateSpec, default_user, validate};
+    use slhap_execute::validate::{ValidateSpec, chosen_user, validate};
     for (name, n) in [("perturb", perturb), ("command", command), ("main1", main1)] {
         if n > 1000 {
             return Err(PyValueError::new_err(format!("{name}={n}: expected at most 1000")));
@@ -591,15 +556,7 @@ fn validate_json(
         .map_err(|e| PyValueError::new_err(format!("perception={perception}: {e}")))?;
     let spec = ValidateSpec { source: Some(source), perturb, only: Vec::new(), seed, command, main1, record, perception };
     let run = || -> Result<String, String> {
-        let users = if paths.is_empty() {
-            vec![default_user(1).map_err(|e| e.to_string())?]
-        } else {
-            slhap_recorder::load_users_at(&paths).map_err(|e| format!("recordings: {e}"))?
-        };
-        let chosen = match &user {
-            Some(u) => users.into_iter().find(|x| &x.user == u).ok_or_else(|| format!("user={u:?}: no recordings by that user"))?,
-            None => users.into_iter().next().ok_or_else(|| "recordings: none given".to_string())?,
-        };
+        let chosen = chosen_user(&paths, user.as_deref()).map_err(|e| e.to_string())?;
         let report = validate(&scene, &chosen, &spec, &slhap_sim::progress::quiet).map_err(|e| e.to_string())?;
         serde_json::to_string(&report).map_err(|e| e.to_string())
     };

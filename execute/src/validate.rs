@@ -333,6 +333,21 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     })
 }
 
+/// The recordings of `user` (default: the first user) at `paths` (files or folders); with no
+/// paths, user 1 of a fresh default dataset ([`default_user`]). An error names what is missing.
+pub fn chosen_user(paths: &[std::path::PathBuf], user: Option<&str>) -> Result<UserRecordings> {
+    let users = if paths.is_empty() {
+        vec![default_user(1)?]
+    } else {
+        slhap_recorder::load_users_at(paths).map_err(|e| crate::ExecuteError::invalid(format!("recordings: {e}")))?
+    };
+    let found = match user {
+        Some(u) => users.into_iter().find(|x| x.user == u),
+        None => users.into_iter().next(),
+    };
+    found.ok_or_else(|| crate::ExecuteError::invalid(format!("user={:?}: no recordings by that user", user.unwrap_or("anyone"))))
+}
+
 /// User 1 of a fresh default dataset seeded `seed` (main1, main2, nut, tire on the default
 /// scene), written to a temporary folder and read back as a user of the files would read it;
 /// the folder is removed once read.
