@@ -6,10 +6,11 @@
 
 use crate::error::{ExecuteError, Result};
 use crate::feasibility::{Perturbation, SceneFeasibility, feasibility};
-use crate::planning::{MAX_PATH_PENETRATION, ROTATION_WEIGHT, fine_recheck, query};
+use crate::planning::{MAX_PATH_PENETRATION, fine_recheck, query};
 use crate::skill::{Case, Learned, planning_world};
 use crate::table1::trial_seed;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::Isometry3;
+use slhap_learning::plan::{ConfigurationSpace as _, Se3Space};
 use slhap_learning::tsr::LearnedTsr;
 use slhap_learning::tsr::feasibility::Feasibility;
 use slhap_sim::task::Primitive;
@@ -31,10 +32,8 @@ pub struct PassageProblem {
 pub struct PassageQuery {
     /// The learned chain mapped into the scene, with the trial's start and goal.
     pub learned: LearnedTsr,
-    /// Lower corner of the planning space's position bounds (m).
-    pub lo: Vector3<f64>,
-    /// Upper corner (m).
-    pub hi: Vector3<f64>,
+    /// The planning space (position bounds and metric) the planners search.
+    pub space: Se3Space,
 }
 
 impl PassageProblem {
@@ -53,7 +52,7 @@ impl PassageProblem {
     /// The query of trial `t` (0-based), as `slhap plan-bench` plans it.
     pub fn query(&self, t: usize) -> Result<PassageQuery> {
         let (learned, space) = query(&self.feasibility, &self.learned, &self.reference, trial_seed(t))?;
-        Ok(PassageQuery { learned, lo: space.lo, hi: space.hi })
+        Ok(PassageQuery { learned, space })
     }
 
     /// Whether the object at `pose` is free of the scene.
@@ -74,9 +73,7 @@ impl PassageProblem {
     /// Whether `path` from the query's start to its goal passes the fine re-check, as a solved
     /// trial of Table 1 must; an error says why not.
     pub fn accepts(&self, q: &PassageQuery, path: &[Isometry3<f64>]) -> Result<()> {
-        let near = |a: &Isometry3<f64>, b: &Isometry3<f64>| {
-            (a.translation.vector - b.translation.vector).norm() + ROTATION_WEIGHT * a.rotation.angle_to(&b.rotation) <= 1e-6
-        };
+        let near = |a: &Isometry3<f64>, b: &Isometry3<f64>| q.space.distance(a, b) <= 1e-6;
         match (path.first(), path.last()) {
             (Some(a), Some(b)) if near(a, &q.learned.start) && near(b, &q.learned.goal) => {}
             _ => return Err(ExecuteError::invalid("the path does not run from the query's start to its goal (within 1e-6)")),

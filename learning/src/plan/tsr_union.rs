@@ -3,7 +3,6 @@
 //! Table 1). A pose is projected onto each set and the nearest result kept.
 
 use nalgebra::Isometry3;
-use rand::Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::plan::projector::Projector;
@@ -31,19 +30,10 @@ impl Projector<Isometry3<f64>> for TsrUnion {
         self.sets.iter().map(|set| set.max_distance(s)).fold(f64::INFINITY, f64::min)
     }
 
-    /// A pose drawn from a set chosen uniformly among those that can be sampled.
-    fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> Option<Isometry3<f64>> {
-        let bounded: Vec<&TsrSet> = self.sets.iter().filter(|s| s.tsrs.iter().any(|t| t.bw.position_bounded())).collect();
-        if bounded.is_empty() {
-            return None;
-        }
-        bounded[rng.random_range(0..bounded.len())].sample(rng)
-    }
-
     /// A union with an empty set (a free-space segment's unbounded guiding TSR) holds
-    /// everywhere.
+    /// everywhere; a union of no sets holds nowhere (its violation is infinite).
     fn is_unconstrained(&self) -> bool {
-        self.sets.is_empty() || self.sets.iter().any(|s| s.is_unconstrained())
+        self.sets.iter().any(|s| s.is_unconstrained())
     }
 }
 
@@ -74,5 +64,7 @@ mod tests {
         assert!((u.project(&gap).unwrap().translation.x - 0.05).abs() < 1e-9);
         assert!(!u.is_unconstrained());
         assert!(TsrUnion { sets: vec![slab([0.0, 0.1]), TsrSet::new(vec![])] }.is_unconstrained());
+        let none = TsrUnion { sets: vec![] };
+        assert!(!none.is_unconstrained() && none.violation(&p).is_infinite() && none.project(&p).is_none());
     }
 }
