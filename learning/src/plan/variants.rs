@@ -269,29 +269,38 @@ mod tests {
     #[test]
     fn ablation_rows_take_one_piece_of_learning_away() {
         let (scene, learned) = learned();
-        let params = PlannerParams { max_iterations: 300, ..Default::default() };
         let bridge = BridgeParams::default();
-        let plan = |v, seed| plan_variant(v, &space(), &scene, &learned, &params, &bridge, &|| false, seed).unwrap();
+        let plan = |v, l: &LearnedTsr, iterations, seed| {
+            let params = PlannerParams { max_iterations: iterations, ..Default::default() };
+            plan_variant(v, &space(), &scene, l, &params, &bridge, &|| false, seed).unwrap()
+        };
+        // The peg slot's chain starts with a free segment, whose guiding TSR is unbounded.
+        assert!(learned.guiding.iter().any(|g| g.tsr.bw.is_unbounded()));
+        // Its free segment alone, from the start to the first boundary pose, where one leg
+        // under the union of (guiding ∩ pose) solves within a few hundred iterations.
+        let free = LearnedTsr { goal: learned.waypoints[0], waypoints: vec![], guiding: learned.guiding[..1].to_vec(), ..learned.clone() };
+        let (mut through, mut one_leg) = (0, 0);
         for seed in 0..5 {
             // Through the waypoints without constraints: the path passes every boundary pose.
-            let out = plan(Variant::RrtConnectWaypoints, seed);
-            if let Some(path) = &out.path {
+            if let Some(path) = &plan(Variant::RrtConnectWaypoints, &learned, 3000, seed).path {
+                through += 1;
                 assert!(fine_recheck(path));
                 for w in &learned.waypoints {
                     assert!(path.iter().any(|p| (p.translation.vector - w.translation.vector).norm() < 1e-12), "waypoint skipped");
                 }
             }
-            // One leg under the union of the guiding TSRs: a chain with an unbounded (free)
-            // segment constrains nothing, so it is RRT-Connect itself, trial for trial.
-            if learned.guiding.iter().any(|g| g.tsr.bw.is_unbounded()) {
-                assert_eq!(plan(Variant::GuidingOneLeg, seed), plan(Variant::RrtConnect, seed));
-            }
+            // One leg under the union of the guiding TSRs: with an unbounded (free) segment it
+            // constrains nothing, so it is RRT-Connect itself, trial for trial.
+            assert_eq!(plan(Variant::GuidingOneLeg, &learned, 300, seed), plan(Variant::RrtConnect, &learned, 300, seed));
             // One leg under the union of (guiding ∩ pose): every pose keeps the pose constraint.
-            if let Some(path) = &plan(Variant::PoseAndGuidingOneLeg, seed).path {
+            if let Some(path) = &plan(Variant::PoseAndGuidingOneLeg, &free, 300, seed).path {
+                one_leg += 1;
                 assert!(fine_recheck(path));
                 assert!(path.iter().all(|p| learned.pose.tsr.distance(p) < 1e-6), "pose constraint kept");
             }
         }
+        println!("of 5: RRT-Connect through the waypoints {through}, pose+guiding in one leg (free segment) {one_leg}");
+        assert!(through > 0 && one_leg > 0, "the path checks above never ran");
         for v in Variant::TABLE {
             assert_eq!(Variant::ALL.contains(&v), !Variant::ABLATIONS.contains(&v));
             assert_eq!(v.sampler() == SamplerKind::Bridge, v == Variant::BridgeSampling);
