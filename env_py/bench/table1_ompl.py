@@ -94,7 +94,8 @@ def space_information(problem, q, project_motions):
 
 
 def ompl_trial(problem, trial, planner, time_limit, seed, range_=None):
-    """One OMPL trial: (success, seconds, status, states in the planner's graph, reason)."""
+    """One OMPL trial: (success, seconds, status, states in the planner's graph, why a returned
+    solution is no success or None, its fine re-check depth in m or None without a solution)."""
     ob, og, ou = ompl_modules()
     ou.RNG.setSeed(seed)
     q = problem.query(trial)

@@ -5,6 +5,7 @@
 use crate::UsageError;
 use crate::args::{CaseArgs, parse_perturb, parse_plan_variant, parse_primitive, parse_step};
 use clap::Args;
+use slhap_execute::planning::Step;
 use slhap_execute::skill::{self as pt, TSR_PRIMITIVES, learn_cases};
 use slhap_execute::table1::table1;
 use slhap_learning::plan::Variant as PlanVariant;
@@ -82,9 +83,9 @@ pub struct PlanBenchArgs {
     #[arg(long, value_delimiter = ',')]
     variants: Option<Vec<String>>,
     /// Extension step of every variant (m and weighted rad), or `ompl` for OMPL's default
-    /// RRT-Connect range (a fifth of each query's space).
-    #[arg(long, default_value = "0.05")]
-    step: String,
+    /// RRT-Connect range (a fifth of each query's space) (default: CBiRRT's, 0.05).
+    #[arg(long)]
+    step: Option<String>,
     /// Print JSON.
     #[arg(long)]
     json: bool,
@@ -99,7 +100,7 @@ pub fn run_bench(a: PlanBenchArgs) -> anyhow::Result<()> {
         return Err(UsageError(format!("--time-limit {}: expected more than 0 and at most 600 s", a.time_limit)).into());
     }
     let perturb = parse_perturb(&a.perturb)?;
-    let step = parse_step(&a.step)?;
+    let step = a.step.as_deref().map(parse_step).transpose()?.unwrap_or_default();
     let variants: Vec<PlanVariant> = match &a.variants {
         Some(v) => v.iter().map(|s| parse_plan_variant(s)).collect::<Result<_, _>>()?,
         None => PlanVariant::TABLE.to_vec(),
@@ -119,7 +120,11 @@ pub fn run_bench(a: PlanBenchArgs) -> anyhow::Result<()> {
         );
         return Ok(());
     }
-    let title = format!("Table 1: {} trials, {} s limit, step {}, scene perturbation: {}", a.trials, a.time_limit, a.step, a.perturb);
+    let step_text = match step {
+        Step::Fixed(s) => format!("{s}"),
+        Step::OmplRange => "OMPL's default range".into(),
+    };
+    let title = format!("Table 1: {} trials, {} s limit, step {step_text}, scene perturbation: {}", a.trials, a.time_limit, a.perturb);
     print!("{}", crate::text::planning::table1_text(&cells, &timings, &title)?);
     Ok(())
 }
