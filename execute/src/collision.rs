@@ -178,6 +178,11 @@ impl RobotChecker {
         self.hand_collision_with(tip, [opening; 2])
     }
 
+    /// Checks with each finger at `opening` (m) from now on.
+    pub fn set_fingers(&mut self, opening: f64) {
+        self.fingers = [opening; 2];
+    }
+
     /// The hand's first collision with the fingertip at `tip` and the fingers at `fingers`; the
     /// hand's links are rigid with the fingertip but for the fingers, so any arm joints will do.
     fn hand_collision_with(&self, tip: &Isometry3<f64>, fingers: [f64; 2]) -> Option<String> {

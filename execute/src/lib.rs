@@ -36,6 +36,7 @@ pub mod handling;
 pub mod held_start;
 pub mod initial_state;
 pub mod moves;
+pub mod opening;
 pub mod passage;
 pub mod passage_problem;
 pub mod planning;

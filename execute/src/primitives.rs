@@ -14,6 +14,7 @@ use crate::drive::{gripper, reference, set_opening, track_arm, transition};
 use crate::feasibility::{SceneFeasibility, feasibility};
 use crate::grasp::{close_on, heading, knob_grasps, nut_grasps, raised};
 use crate::handling::{Handling, LearnedHandling};
+use crate::opening::{FreeOpenings, OPENING_STEP};
 use crate::passage::{Passage, clear_height};
 use crate::planning::{CBIRRT_STEP, ROTATION_WEIGHT, space_for};
 use crate::reach::{JointPath, PATH_CHECK_EVERY, densify, line, place_base, solve_path};
@@ -35,8 +36,6 @@ pub const SETTLE: f64 = 0.5;
 /// check lets a released part settle up to 1 s more, and a verdict taken while it still moves
 /// judges an instant of its motion rather than where the physics leaves it.
 pub const REST_WAIT: f64 = 1.0;
-/// Clearance of each open finger from the nut's flats as it descends on a nut (m).
-pub const NUT_CLEARANCE: f64 = 0.0015;
 /// Object paths planned for an insertion before its failure to be reachable is final.
 pub const PLAN_ATTEMPTS: usize = 3;
 /// Wall-clock limit of one CBiRRT object path (s).
@@ -249,14 +248,20 @@ impl Execution {
             .map_err(|e| Failure::new(FailureClass::Ik, format!("{e:#}")))?;
         let model = self.model()?;
         let now = reference(&self.world)?;
-        let reopen = self.nut_opening(object);
+        // The fingers must open off the nut where this path leaves it (to let go, and to grasp
+        // it again there): from where they hold it now, out to whatever the believed scene puts
+        // beyond them, the object itself aside.
+        let closed = self.fingers()?;
+        let widest = model.finger_limits[0].1;
+        let reopen = |tip: &Isometry3<f64>| FreeOpenings::opening_from(&along, std::slice::from_ref(tip), closed, widest);
         let mut placed = place_base(model, &checker, &along, &tips, if spin_free { 0 } else { usize::MAX }, &now);
-        if let (true, Some(w), Ok(p)) = (spin_free, reopen, &placed) {
-            // The nut is grasped again where this path leaves it: the IK's own turn must leave
-            // room for the fingers to open there.
+        if let (true, Ok(p)) = (spin_free, &placed) {
+            // The IK's own turn must leave that room.
             let end = p.config(p.arm.len() - 1);
-            if let Some(hit) = along.hand_collision_open(&model.tip_pose(&end.base, &end.arm), w) {
-                placed = Err(Failure::new(FailureClass::Ik, format!("the fingers could not open at the path's end ({hit})")));
+            let tip = model.tip_pose(&end.base, &end.arm);
+            if reopen(&tip).is_none() {
+                let hit = along.hand_collision_open(&tip, closed + OPENING_STEP).unwrap_or_default();
+                placed = Err(Failure::new(FailureClass::Ik, format!("the fingers could not open off the nut at the path's end ({hit})")));
             }
         }
         if spin_free && turns && placed.is_err() {
@@ -264,7 +269,7 @@ impl Execution {
             // finger into something beside the stud (a hung wheel's ring is 2-6 mm from the
             // fingers when they close across the radius); try the whole orientation at fixed
             // turns of the nut about its axis instead, those with the most room first.
-            let spins = free_spins(&along, objects, grasp, reopen);
+            let spins = free_spins(&along, objects, grasp, |tip| reopen(tip).map_or(0.0, |r| r.width()));
             for phi in spins {
                 let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), phi);
                 let turned: Vec<Isometry3<f64>> =
@@ -336,13 +341,10 @@ impl Execution {
         Ok(self.model()?.tip_pose(&c.base, &c.arm))
     }
 
-    /// How far each finger opens to descend on `object` if it is a nut: [`NUT_CLEARANCE`] beyond
-    /// its flats.
-    fn nut_opening(&self, object: ObjectId) -> Option<f64> {
-        match &self.world.scene().get(object).shape {
-            slhap_sim::scene::ShapeSpec::Nut(n) => Some(n.across_flats / 2.0 + NUT_CLEARANCE),
-            _ => None,
-        }
+    /// Where the fingers stand now, each (m from the palm's centre): closed on what they hold.
+    fn fingers(&self) -> Result<f64, Failure> {
+        let f = self.world.youbot().map(|b| b.state().fingers).ok_or_else(|| Failure::new(FailureClass::Contact, "no youBot"))?;
+        Ok(f[0].max(f[1]))
     }
 
     /// Lets the world run [`SETTLE`], then until `object` is at rest, at most [`REST_WAIT`] more.
@@ -431,14 +433,9 @@ impl Execution {
         approach: f64,
         after: impl Fn(&Isometry3<f64>) -> Vec<Isometry3<f64>>,
     ) -> Result<Isometry3<f64>, Failure> {
-        // Fingers open just clear of a nut's flats (a wheel's ring can stand 2 mm beyond the
-        // fingers closed on a nut); fully open for the knob.
-        match self.nut_opening(object) {
-            Some(w) => set_opening(&mut self.world, w)?,
-            None => gripper(&mut self.world, false)?,
-        }
         let pose = *pose;
-        let checker = self.checker()?;
+        let mut checker = self.checker()?;
+        let widest = self.model()?.finger_limits[0].1;
         // The object leaves with the gripper along `after`: checked against the robot's base.
         let mut along = self
             .links_checker(object)?
@@ -449,12 +446,19 @@ impl Execution {
             let grasp = g.inverse() * pose;
             along.set_held_grasp(grasp);
             let mut tips = line(&raised(&g, approach), &g);
-            // The hand alone collides on the way down (a wheel's ring beside the nut): no base
-            // pose or arm shape helps.
-            if let Some(hit) = tips.iter().step_by(PATH_CHECK_EVERY).chain(tips.last()).find_map(|t| along.hand_collision(t)) {
-                last = Some(Failure::new(FailureClass::Ik, format!("the grasp's descent collides ({hit})")));
+            // The fingers open as wide as the believed scene leaves room for on the way down,
+            // the object included (a wheel's ring can stand 2 mm beyond the fingers closed on a
+            // nut); where no opening is free the hand alone collides: no base pose or arm shape
+            // helps.
+            let checked: Vec<Isometry3<f64>> = tips.iter().step_by(PATH_CHECK_EVERY).chain(tips.last()).copied().collect();
+            let Some(run) = FreeOpenings::outermost(&checker, &checked, 0.0, widest) else {
+                let hit = checked.iter().rev().find_map(|t| checker.hand_collision_open(t, widest)).unwrap_or_default();
+                last = Some(Failure::new(FailureClass::Ik, format!("the grasp's descent collides at every finger opening ({hit})")));
                 continue;
-            }
+            };
+            let opening = run.chosen();
+            checker.set_fingers(opening);
+            along.set_fingers(opening);
             let descent = tips.len();
             tips.extend(after(&grasp));
             let t = std::time::Instant::now();
@@ -463,6 +467,7 @@ impl Execution {
             self.planning += t.elapsed().as_secs_f64();
             match placed {
                 Ok(path) => {
+                    set_opening(&mut self.world, opening)?;
                     let seed = self.next_seed();
                     self.planning += transition(&mut self.world, &checker, &path.config(0), seed)?;
                     track_arm(&mut self.world, &path.arm[..descent], &path.times[..descent])?;
@@ -689,7 +694,7 @@ impl Execution {
                     let after = |dense: &[Isometry3<f64>], grasp: &Isometry3<f64>| {
                         cut(dense, grasp).iter().map(|o| o * grasp.inverse()).collect::<Vec<_>>()
                     };
-                    // The approach and a nut's free part beyond the stud shrink together; the
+                    // The approach and the free part beyond the passage shrink together; the
                     // path is densified once per fraction, not once per grasp tried.
                     let ((grasp, dense), f) = self.reaching(&REACH_LADDER, |me, f| {
                         let dense = dense_path(&planned, f);
@@ -899,9 +904,14 @@ pub const SPIN_TRIES: usize = 12;
 /// Turns of the nut about its axis (of [`SPIN_STEPS`]) with which the hand is free of the scene
 /// under `checker` at every [`PATH_CHECK_EVERY`]th pose of `objects` held at `grasp`, at most
 /// [`SPIN_TRIES`] of them: those farthest from a turn whose hand collides first (the middle of
-/// the free arcs), evenly spread if none collides; those where the fingers opened to `reopen`
-/// at the path's end are free too go first.
-fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isometry3<f64>, reopen: Option<f64>) -> Vec<f64> {
+/// the free arcs), evenly spread if none collides; those where the fingers can open farther off
+/// the nut at the path's end (`reopen`: how far, m, with the fingertip there) go first.
+fn free_spins(
+    checker: &RobotChecker,
+    objects: &[Isometry3<f64>],
+    grasp: &Isometry3<f64>,
+    reopen: impl Fn(&Isometry3<f64>) -> f64,
+) -> Vec<f64> {
     let turn = |k: usize| k as f64 * std::f64::consts::TAU / SPIN_STEPS as f64;
     let free: Vec<bool> = (0..SPIN_STEPS)
         .map(|k| {
@@ -915,18 +925,18 @@ fn free_spins(checker: &RobotChecker, objects: &[Isometry3<f64>], grasp: &Isomet
         .collect();
     // Steps to the nearest colliding turn, around the circle.
     let room = |k: usize| (0..SPIN_STEPS / 2 + 1).find(|&d| !free[(k + d) % SPIN_STEPS] || !free[(k + SPIN_STEPS - d) % SPIN_STEPS]);
-    // Whether the fingers opened to `reopen` at the path's end are free too (a nut put on a
-    // stud is grasped there again to take it off).
-    let reopens = |k: usize| match (reopen, objects.last()) {
-        (Some(w), Some(o)) => {
+    // How far the fingers can open off the nut at the path's end, in opening steps (a nut put
+    // on a stud is let go there, and grasped there again to take it off).
+    let reopens = |k: usize| match objects.last() {
+        Some(o) => {
             let r = nalgebra::UnitQuaternion::from_axis_angle(&Vector3::z_axis(), turn(k));
-            checker.hand_collision_open(&(Isometry3::from_parts(o.translation, o.rotation * r) * grasp.inverse()), w).is_none()
+            (reopen(&(Isometry3::from_parts(o.translation, o.rotation * r) * grasp.inverse())) / OPENING_STEP).round() as usize
         }
-        _ => true,
+        None => 0,
     };
-    let mut ks: Vec<(usize, bool, usize)> =
+    let mut ks: Vec<(usize, usize, usize)> =
         (0..SPIN_STEPS).filter(|&k| free[k]).map(|k| (k, reopens(k), room(k).unwrap_or(SPIN_STEPS))).collect();
-    if ks.len() == SPIN_STEPS {
+    if ks.len() == SPIN_STEPS && ks.iter().all(|k| k.1 == ks[0].1) {
         return (0..SPIN_TRIES).map(|i| turn(i * SPIN_STEPS / SPIN_TRIES)).collect();
     }
     ks.sort_by(|a, b| b.1.cmp(&a.1).then(b.2.cmp(&a.2)).then(a.0.cmp(&b.0)));
