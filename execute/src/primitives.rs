@@ -251,7 +251,7 @@ impl Execution {
         // The fingers must open off the nut where this path leaves it (to let go, and to grasp
         // it again there): from where they hold it now, out to whatever the believed scene puts
         // beyond them, the object itself aside.
-        let closed = self.fingers()?;
+        let closed = self.finger_positions()?.into_iter().fold(0.0, f64::max);
         let widest = model.finger_limits[0].1;
         let reopen = |tip: &Isometry3<f64>| FreeOpenings::opening_from(&along, std::slice::from_ref(tip), closed, widest);
         let mut placed = place_base(model, &checker, &along, &tips, if spin_free { 0 } else { usize::MAX }, &now);
@@ -330,7 +330,7 @@ impl Execution {
     /// knob, each symmetric about the object's axis (the gripper's geometry, not the task's).
     fn measured_grasp(&mut self, object: ObjectId) -> Result<Isometry3<f64>, Failure> {
         let mut g = self.world.youbot_tip_pose()?.inverse() * self.seen(object)?;
-        let fingers = self.world.youbot().map(|b| b.state().fingers).ok_or_else(|| Failure::new(FailureClass::Contact, "no youBot"))?;
+        let fingers = self.finger_positions()?;
         g.translation.vector.y = (fingers[0] - fingers[1]) / 2.0;
         Ok(g)
     }
@@ -341,10 +341,9 @@ impl Execution {
         Ok(self.model()?.tip_pose(&c.base, &c.arm))
     }
 
-    /// Where the fingers stand now, each (m from the palm's centre): closed on what they hold.
-    fn fingers(&self) -> Result<f64, Failure> {
-        let f = self.world.youbot().map(|b| b.state().fingers).ok_or_else(|| Failure::new(FailureClass::Contact, "no youBot"))?;
-        Ok(f[0].max(f[1]))
+    /// Where the two fingers stand now (m from the palm's centre), as their joints measure it.
+    fn finger_positions(&self) -> Result<[f64; 2], Failure> {
+        self.world.youbot().map(|b| b.state().fingers).ok_or_else(|| Failure::new(FailureClass::Contact, "no youBot"))
     }
 
     /// Lets the world run [`SETTLE`], then until `object` is at rest, at most [`REST_WAIT`] more.
