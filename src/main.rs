@@ -3,6 +3,7 @@
 
 mod args;
 mod commands;
+mod htn_planner;
 mod interrupt;
 mod output;
 mod pipeline;

@@ -2,7 +2,8 @@
 //! through a pseudo-terminal completes a short teaching dialogue (with
 //! malformed lines in it) and saves an HTN that `slhap htn show` loads back;
 //! `slhap study` reports simulated teachers and supports the hypotheses;
-//! `slhap htn learn` from a recording's narration.
+//! `slhap htn learn` from a recording's narration; `slhap htn hddl` and `htn plan` on the
+//! taught HTN (the planner itself runs in tests/python/test_htn_plan.py).
 
 use expectrl::{Eof, Expect, Session};
 use std::path::Path;
@@ -59,6 +60,24 @@ fn teach_in_a_terminal_and_load_the_htn_back() {
     std::fs::write(dir.join("broken.json"), "{\"tasks\": 3}").unwrap();
     let (_, err, ok) = slhap(&["htn", "show", dir.join("broken.json").to_str().unwrap()]);
     assert!(!ok && err.contains("broken.json"), "{err}");
+    // The taught command as an HDDL problem in the IPC profile: its one task, with the table
+    // the expansion binds; the hang of "put on tire" behind the hub's guard.
+    let hddl = dir.join("hddl");
+    let file = out.to_str().unwrap();
+    let (stdout, err, ok) = slhap(&["htn", "hddl", file, "--task", "add three nuts to the right hub", "--out", hddl.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("add three nuts (right hub) (6 primitives"), "{stdout}");
+    let problem = std::fs::read_to_string(hddl.join("problem.hddl")).unwrap();
+    assert!(problem.contains("(t1 (add-three-nuts right-hub table-o))") && !problem.contains("(t2"), "{problem}");
+    let domain = std::fs::read_to_string(hddl.join("domain.hddl")).unwrap();
+    assert!(domain.contains("(studs-free ?hub-") && !domain.contains("forall"), "{domain}");
+    // Bad input names the argument.
+    let (_, err, ok) = slhap(&["htn", "hddl", file, "--profile", "strips", "--out", hddl.to_str().unwrap()]);
+    assert!(!ok && err.contains("--profile") && err.contains("`ipc` or `full`"), "{err}");
+    let (_, err, ok) = slhap(&["htn", "hddl", file, "--task", "add three nuts to the garage", "--out", hddl.to_str().unwrap()]);
+    assert!(!ok && err.contains("--task") && err.contains("garage"), "{err}");
+    let (_, err, ok) = slhap(&["htn", "plan", file, "--python", "/nonexistent/python", "--out", hddl.to_str().unwrap()]);
+    assert!(!ok && err.contains("--python /nonexistent/python"), "{err}");
 }
 
 #[test]

@@ -522,7 +522,7 @@ fn read_episode<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, PyDi
 /// `scene` (a file, `builtin:<name>`, or the default mockup) and its perturbations; the report
 /// as JSON. The GIL is released while it runs.
 #[pyfunction]
-#[pyo3(signature = (paths, scene=None, user=None, perturb=0, seed=0, command=0, main1=0, record=None, source="identified", perception=1.0))]
+#[pyo3(signature = (paths, scene=None, user=None, perturb=0, seed=0, command=0, main1=0, record=None, source="identified", perception=1.0, plan=None))]
 #[allow(clippy::too_many_arguments)]
 fn validate_json(
     py: Python<'_>,
@@ -536,6 +536,7 @@ fn validate_json(
     record: Option<PathBuf>,
     source: &str,
     perception: f64,
+    plan: Option<PathBuf>,
 ) -> PyResult<String> {
     use slhap_execute::skill::Source;
     use slhap_execute::validate::{ValidateSpec, chosen_user, validate};
@@ -554,7 +555,14 @@ fn validate_json(
     .map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
     let perception = slhap_sim::perception::PerceptionParams::multiple(perception)
         .map_err(|e| PyValueError::new_err(format!("perception={perception}: {e}")))?;
-    let spec = ValidateSpec { source: Some(source), perturb, only: Vec::new(), seed, command, main1, record, perception };
+    let plan = match plan {
+        Some(_) if command == 0 => {
+            return Err(PyValueError::new_err("plan: expected command > 0 too (the planner seeds to execute it with)"));
+        }
+        Some(p) => Some(slhap_execute::validate::Plan::read(&p).map_err(|e| PyValueError::new_err(format!("plan: {e}")))?),
+        None => None,
+    };
+    let spec = ValidateSpec { source: Some(source), perturb, only: Vec::new(), seed, command, main1, plan, record, perception };
     let run = || -> Result<String, String> {
         let chosen = chosen_user(&paths, user.as_deref()).map_err(|e| e.to_string())?;
         let report = validate(&scene, &chosen, &spec, &slhap_sim::progress::quiet).map_err(|e| e.to_string())?;

@@ -11,7 +11,9 @@ use crate::error::{Context as _, ExecuteError, Result};
 use crate::scenario::{Sequence, Skill};
 use crate::verdict::PrimitiveResult;
 use serde::Serialize;
-use slhap_learning::hierarchy::{Dialogue, Expansion, Htn, ObjectCatalog, Reply, TaskRef, bind_by_kind, expand, scene_state};
+use slhap_learning::hierarchy::{
+    Dialogue, Expansion, Htn, ObjectCatalog, Reply, StartEvent, TaskRef, commanded, demonstrated, scene_state,
+};
 use slhap_sim::perception::PerceptionParams;
 use slhap_sim::task::PrimitiveCall;
 use slhap_sim::{ObjectKind, Scene};
@@ -100,27 +102,35 @@ pub fn run_command(
 ) -> Result<CommandRun> {
     let t0 = std::time::Instant::now();
     let state = scene_state(scene, catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
-    let task_ref = TaskRef::Compound(task.to_string());
-    let args = bind_by_kind(htn, catalog, &task_ref, objects).context_with(|| format!("`{task}` on {objects:?}"))?;
-    let ex = expand(htn, catalog, &state, &task_ref, &args).context_with(|| format!("`{task}` on {objects:?}"))?;
-    let command = format!("{task} ({})", objects.join(", "));
-    run_expansions(scene, &command, &[ex], objects, skills, run, t0)
+    let network = commanded(htn, catalog, &state, task, objects).context_with(|| format!("`{task}` on {objects:?}"))?;
+    run_expansions(scene, &network.label, &network.expansions, objects, skills, run, t0)
+}
+
+/// Executes a plan's primitive `calls` (e.g. an HTN planner's plan of a learned task) in order
+/// in a fresh world of `scene` as `label`, with the learned `skills`, as `run` says; at the end
+/// the studs of `hubs` are checked for seated nuts.
+pub fn run_plan(
+    scene: &Scene,
+    label: &str,
+    calls: &[PrimitiveCall],
+    hubs: &[String],
+    skills: &[Skill],
+    run: &RunOptions,
+) -> Result<CommandRun> {
+    let t0 = std::time::Instant::now();
+    let events: Vec<StartEvent> = calls
+        .iter()
+        .map(|c| StartEvent { depth: 0, task: TaskRef::Primitive(c.primitive), args: vec![c.target.clone(), c.reference.clone()] })
+        .collect();
+    run_events(scene, label, calls.to_vec(), &events, hubs, skills, run, t0)
 }
 
 /// The task instances an HTN learned from a demonstration holds (its roots), each expanded in
 /// turn from the scene's state with the objects the demonstration bound: the demonstrated plan
 /// as the learned hierarchy executes it.
 pub fn expand_roots(scene: &Scene, htn: &Htn, catalog: &ObjectCatalog) -> Result<Vec<Expansion>> {
-    let mut state = scene_state(scene, catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
-    let mut out = Vec::new();
-    for node in &htn.roots {
-        let args: Vec<Option<String>> = node.args.iter().cloned().map(Some).collect();
-        let ex =
-            expand(htn, catalog, &state, &node.task, &args).context_with(|| format!("{} ({})", node.task.label(), node.args.join(", ")))?;
-        state = ex.state.clone();
-        out.push(ex);
-    }
-    Ok(out)
+    let state = scene_state(scene, catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
+    Ok(demonstrated(htn, catalog, &state).context_with(|| "the demonstrated plan".to_string())?.expansions)
 }
 
 /// Executes the learned plan of `htn` (its roots, see [`expand_roots`]) named `plan` in a
@@ -140,7 +150,6 @@ pub fn run_learned_plan(
 
 /// Executes `expansions` in order in a fresh world of `scene` as `command`, narrating each task
 /// and primitive as it starts; at the end the studs of `hubs` are checked for seated nuts.
-#[allow(clippy::too_many_arguments)]
 fn run_expansions(
     scene: &Scene,
     command: &str,
@@ -150,8 +159,26 @@ fn run_expansions(
     run: &RunOptions,
     t0: std::time::Instant,
 ) -> Result<CommandRun> {
-    let (seed, record) = (run.seed, run.record);
     let calls: Vec<PrimitiveCall> = expansions.iter().flat_map(|e| e.calls.iter().cloned()).collect();
+    let events: Vec<StartEvent> = expansions.iter().flat_map(|e| e.events.iter().cloned()).collect();
+    run_events(scene, command, calls, &events, hubs, skills, run, t0)
+}
+
+/// Executes `calls` in order in a fresh world of `scene` as `command`, saying each of `events`
+/// (tasks and primitives, in the order they start) as it starts; at the end the studs of
+/// `hubs` are checked for seated nuts.
+#[allow(clippy::too_many_arguments)]
+fn run_events(
+    scene: &Scene,
+    command: &str,
+    calls: Vec<PrimitiveCall>,
+    events: &[StartEvent],
+    hubs: &[String],
+    skills: &[Skill],
+    run: &RunOptions,
+    t0: std::time::Instant,
+) -> Result<CommandRun> {
+    let (seed, record) = (run.seed, run.record);
     let mut world = slhap_sim::World::new(scene)?;
     let mut recording = match record {
         Some(p) => Some(ExecutionRecording::start(p, &mut world, command, &calls, seed)?),
@@ -160,7 +187,7 @@ fn run_expansions(
     let mut seq = Sequence::new(world, skills, seed, &run.perception)?;
     let mut calls = calls.iter().peekable();
     let mut narration = Vec::new();
-    for ev in expansions.iter().flat_map(|e| &e.events) {
+    for ev in events {
         // A task's line is about its first primitive, the next one to run.
         let call = *calls.peek().ok_or_else(|| crate::invalid!("the expansion of `{command}` has fewer primitives than start events"))?;
         let text = ev.text();

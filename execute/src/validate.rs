@@ -7,16 +7,17 @@
 //!
 //! [`validate`] is the one entry point, for the command line, Rust tests and Python.
 
-use crate::error::{Context as _, Result};
+use crate::error::{Context as _, ExecuteError, Result};
 use crate::handling::LearnedHandling;
 use crate::scenario::{Episode, SceneRun, Skill, learn_skills, perturbation, run_episode};
 use crate::skill::{Source, occurrences};
-use crate::tasks::{CommandRun, RunOptions, run_command, run_learned_plan, teach_add_three_nuts};
+use crate::tasks::{CommandRun, RunOptions, run_command, run_learned_plan, run_plan, teach_add_three_nuts};
 use crate::verdict::FailureClass;
 use crate::wilson::Wilson;
 use rayon::prelude::*;
 use serde::Serialize;
-use slhap_learning::hierarchy::learn_narrated;
+pub use slhap_learning::hierarchy::Plan;
+use slhap_learning::hierarchy::{ObjectCatalog, learn_narrated, scene_state};
 use slhap_sim::Scene;
 use slhap_sim::demonstration::UserRecordings;
 use slhap_sim::perception::PerceptionParams;
@@ -53,8 +54,11 @@ pub struct ValidateSpec {
     /// Planner seeds (from `seed` on) for main1 from the hierarchy learned from the user's
     /// narration of it.
     pub main1: usize,
+    /// A plan to execute instead of the taught command, as many times as `command` says (e.g.
+    /// an HTN planner's plan of "add three nuts to the right hub").
+    pub plan: Option<Plan>,
     /// A folder to record the command's and main1's executions in
-    /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
+    /// (`add_three_nuts_seed<S>.mcap`, `plan_seed<S>.mcap`, `main1_seed<S>.mcap`).
     pub record: Option<PathBuf>,
     /// What the robot sees of the objects in every execution (default: the demonstrations'
     /// motion-capture noise, `PerceptionParams::default()`; `PerceptionParams::exact()` for none).
@@ -72,6 +76,7 @@ impl Default for ValidateSpec {
             seed: 0,
             command: 0,
             main1: 0,
+            plan: None,
             record: None,
             perception: PerceptionParams::default(),
         }
@@ -283,31 +288,21 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
     let perception = spec.perception;
     let runs = run_scenes(scene, &skills, &indices, spec.seed, &perception, progress)?;
     let summary = summarise(&runs);
-    let file = |name: &str, seed: u64| spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));
-    let commands: Vec<CommandRun> = if spec.command > 0 {
-        let (htn, catalog) = teach_add_three_nuts(scene)?;
-        let hub = ["right hub".to_string()];
-        (0..spec.command)
-            .into_par_iter()
-            .map(|k| {
-                let seed = spec.seed.wrapping_add(k as u64);
-                let path = file("add_three_nuts", seed);
-                let run = RunOptions { seed, perception, record: path.as_deref() };
-                run_command(scene, &htn, &catalog, "add three nuts", &hub, &skills, &run)
-            })
-            .collect::<Result<_>>()?
-    } else {
-        Vec::new()
+    let commands: Vec<CommandRun> = match (&spec.plan, spec.command) {
+        (_, 0) => Vec::new(),
+        (Some(plan), n) => {
+            check_plan(scene, plan)?;
+            let label = format!("{} as {} planned it", plan.label, plan.planner);
+            seeded(spec, n, "plan", |run| run_plan(scene, &label, &plan.calls, &plan.named, &skills, run))?
+        }
+        (None, n) => {
+            let (htn, catalog) = teach_add_three_nuts(scene)?;
+            let hub = ["right hub".to_string()];
+            seeded(spec, n, "add_three_nuts", |run| run_command(scene, &htn, &catalog, "add three nuts", &hub, &skills, run))?
+        }
     };
     let main1: Vec<CommandRun> = match &main1_htn {
-        Some((catalog, htn)) => (0..spec.main1)
-            .into_par_iter()
-            .map(|k| {
-                let seed = spec.seed.wrapping_add(k as u64);
-                let path = file("main1", seed);
-                run_learned_plan(scene, htn, catalog, "main1", &skills, &RunOptions { seed, perception, record: path.as_deref() })
-            })
-            .collect::<Result<_>>()?,
+        Some((catalog, htn)) => seeded(spec, spec.main1, "main1", |run| run_learned_plan(scene, htn, catalog, "main1", &skills, run))?,
         None => Vec::new(),
     };
     Ok(ValidationReport {
@@ -331,6 +326,41 @@ pub fn validate(scene: &Scene, user: &UserRecordings, spec: &ValidateSpec, progr
         main1,
         wall_seconds: t.elapsed().as_secs_f64(),
     })
+}
+
+/// `n` executions by `exec` with planner seeds from `spec.seed` on, side by side, each recorded
+/// to `<name>_seed<S>.mcap` in `spec.record` if that is given.
+fn seeded<F>(spec: &ValidateSpec, n: usize, name: &str, exec: F) -> Result<Vec<CommandRun>>
+where
+    F: Fn(&RunOptions) -> Result<CommandRun> + Sync,
+{
+    (0..n)
+        .into_par_iter()
+        .map(|k| {
+            let seed = spec.seed.wrapping_add(k as u64);
+            let path = spec.record.as_ref().map(|d| d.join(format!("{name}_seed{seed}.mcap")));
+            exec(&RunOptions { seed, perception: spec.perception, record: path.as_deref() })
+        })
+        .collect()
+}
+
+/// Checks that `plan`'s calls name objects of `scene` and follow from its state one after
+/// another, as the symbolic scene state says, before the youBot tries them.
+fn check_plan(scene: &Scene, plan: &Plan) -> Result<()> {
+    let catalog = ObjectCatalog::from_scene(scene);
+    let mut state = scene_state(scene, &catalog).map_err(ExecuteError::hierarchy).context_with(|| format!("scene `{}`", scene.name))?;
+    for (i, call) in plan.calls.iter().enumerate() {
+        state
+            .apply(&catalog, call)
+            .map_err(ExecuteError::hierarchy)
+            .context_with(|| format!("plan `{}`, step {} ({call}) in scene `{}`", plan.label, i + 1, scene.name))?;
+    }
+    for h in &plan.named {
+        if scene.id(h).is_none() {
+            crate::bail!("plan `{}`: `{h}` (named) is not an object of scene `{}`", plan.label, scene.name);
+        }
+    }
+    Ok(())
 }
 
 /// The recordings of `user` (default: the first user) at `paths` (files or folders); with no

@@ -37,13 +37,17 @@ pub struct ValidateArgs {
     /// planner seeds (from --seed on).
     #[arg(long, default_value_t = 0)]
     command: usize,
+    /// With --command N: execute this plan file instead of the taught command (as `slhap htn
+    /// plan` writes it, e.g. Aries's plan of "add three nuts to right hub").
+    #[arg(long, value_name = "PLAN.json")]
+    plan: Option<std::path::PathBuf>,
     /// Also execute the whole plan main1 ("mount the wheel with one nut, move it to the other
     /// hub, unmount"), as the hierarchy learned from the user's narration of it expands it, with
     /// the youBot on the unperturbed scene, with this many planner seeds.
     #[arg(long, default_value_t = 0)]
     main1: usize,
     /// Record each execution of the command and of main1 as an episode MCAP file in this folder
-    /// (`add_three_nuts_seed<S>.mcap`, `main1_seed<S>.mcap`).
+    /// (`add_three_nuts_seed<S>.mcap` or with --plan `plan_seed<S>.mcap`, `main1_seed<S>.mcap`).
     #[arg(long)]
     record: Option<std::path::PathBuf>,
     /// Perception noise of every execution, as a multiple of the default (1: the demonstrations'
@@ -76,6 +80,13 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
         }
         std::fs::create_dir_all(d).map_err(|e| anyhow::anyhow!("--record {}: {e}", d.display()))?;
     }
+    let plan = match &a.plan {
+        Some(_) if a.command == 0 => {
+            return Err(UsageError("--plan: expected --command N too (the number of planner seeds to execute it with)".into()).into());
+        }
+        Some(p) => Some(slhap_learning::hierarchy::Plan::read(p).map_err(|e| UsageError(format!("--plan: {e}")))?),
+        None => None,
+    };
     let scene = crate::scene_arg::load_scene(a.scene.as_deref())?;
     if scene.robot.is_none() {
         return Err(UsageError(format!("--scene {}: the scene has no robot to execute with", scene.file)).into());
@@ -91,6 +102,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
         seed: a.seed,
         command: a.command,
         main1: a.main1,
+        plan,
         record: a.record.clone(),
         perception: perception_of(a.perception)?,
     };
@@ -154,7 +166,7 @@ pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     if let Some(c) = commands.first() {
         print!("{}", command_text(c)?);
         let full = commands.iter().filter(|c| c.seated.len() == c.studs).count();
-        println!("add three nuts to the right hub: all studs seated in {full} of {} planner seeds", commands.len());
+        println!("{}: all studs seated in {full} of {} planner seeds", c.command, commands.len());
     }
     println!("wall time {:.1} s", report.wall_seconds);
     Ok(())

@@ -1,6 +1,6 @@
 """Parses slhap's HDDL export with an independent HDDL parser (unified-planning's
 PDDLReader) and checks what it read: the learned tasks and their methods, the eight
-primitive actions, the scene's objects and the initial task network.
+primitive actions, the scene's objects and the initial task network, in either profile.
 
 Usage: check_hddl.py DOMAIN PROBLEM MIN_TASKS
 """
@@ -17,7 +17,8 @@ assert len(p.actions) == 8, names
 assert len(p.tasks) >= min_tasks, [t.name for t in p.tasks]
 assert len(p.methods) >= len(p.tasks), (len(p.methods), len(p.tasks))
 for m in p.methods:
-    assert len(m.subtasks) >= 1, m.name
+    # The IPC profile's guard methods (g-…) only check a condition; learned methods do something.
+    assert len(m.subtasks) >= 1 or m.name.startswith("g-"), m.name
 assert len(p.task_network.subtasks) >= 1
 assert len(p.all_objects) > 10, len(p.all_objects)
 print(

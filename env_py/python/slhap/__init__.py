@@ -84,12 +84,14 @@ def validate(
     record: str | Path | None = None,
     source: str = "identified",
     perception: float = 1.0,
+    plan: str | Path | None = None,
 ) -> dict[str, Any]:
     """The closed loop, as ``slhap validate --json`` runs it: the passage skills learned from one
     user's recordings (files or folders; default: user 1 of a fresh default dataset), then the
     youBot executes the nut and wheel episodes in ``scene`` (a file, ``builtin:<name>`` or the
     default mockup) and ``perturb`` seeded perturbations of it, the taught command ``command``
-    times and main1 ``main1`` times (recorded as episode MCAP files in ``record``). The robot
+    times (or the plan file ``plan`` instead, as ``slhap htn plan`` writes an HTN planner's plan)
+    and main1 ``main1`` times (recorded as episode MCAP files in ``record``). The robot
     decides from perceived poses: ``perception`` times the demonstrations' motion-capture noise
     and marker drift (0: exact poses).
 
@@ -112,6 +114,7 @@ def validate(
         None if record is None else str(record),
         source,
         float(perception),
+        None if plan is None else str(plan),
     )
     return json.loads(text)
 

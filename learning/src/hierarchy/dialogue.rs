@@ -5,7 +5,7 @@
 //! dialogue goes on.
 
 use super::catalog::ObjectCatalog;
-use super::htn::TaskRef;
+use super::htn::{Htn, TaskRef};
 use super::learner::{Answer, Learner, Question, Turn};
 use super::state::SceneState;
 use slhap_sim::task::parse_narration;
@@ -233,32 +233,46 @@ impl Dialogue {
     /// A learned task named at the start of the line (longest name first), followed by
     /// object names. None if no learned task name starts the line.
     fn task_command(&mut self, w: &[String]) -> Option<Result<Turn, String>> {
-        let mut start = 0;
-        while start < w.len() && POLITE.contains(&w[start].as_str()) {
-            start += 1;
-        }
-        let rest = &w[start..];
-        let mut names: Vec<(Vec<String>, String)> = self.learner.htn().tasks.iter().map(|t| (words(&t.name), t.name.clone())).collect();
-        names.sort_by_key(|(ws, _)| std::cmp::Reverse(ws.len()));
-        let (len, task) = names.into_iter().find(|(ws, _)| !ws.is_empty() && rest.starts_with(ws)).map(|(ws, n)| (ws.len(), n))?;
-        let catalog = self.learner.catalog();
-        let mut known: Vec<(Vec<String>, String)> = catalog.objects().iter().map(|o| (words(&o.name), o.name.clone())).collect();
-        known.sort_by_key(|(ws, _)| std::cmp::Reverse(ws.len()));
-        let mut objects = Vec::new();
-        let mut i = start + len;
-        while i < w.len() {
-            if let Some((ws, n)) = known.iter().find(|(ws, _)| !ws.is_empty() && w[i..].starts_with(ws)) {
-                objects.push(n.clone());
-                i += ws.len();
-            } else if FILLER.contains(&w[i].as_str()) || number(&w[i]).is_some() {
-                i += 1;
-            } else {
-                let unknown: Vec<&str> = w[i..].iter().take_while(|x| !FILLER.contains(&x.as_str())).map(|s| s.as_str()).collect();
-                return Some(Err(format!("There is no object called \"{}\" in the scene.", unknown.join(" "))));
-            }
-        }
+        let (task, objects) = match task_call(self.learner.htn(), self.learner.catalog(), w)? {
+            Ok(c) => c,
+            Err(msg) => return Some(Err(msg)),
+        };
         Some(self.learner.execute_with(&TaskRef::Compound(task), &objects).map_err(|e| format!("I cannot do that: {e}.")))
     }
+}
+
+/// A command to do a learned task, such as "please add three nuts to the right hub": the task
+/// (the longest learned name the words start with, after polite words) and the objects named
+/// after it, in order. `None` if it names no learned task; an error names an unknown object.
+pub fn parse_task_command(htn: &Htn, catalog: &ObjectCatalog, line: &str) -> Option<Result<(String, Vec<String>), String>> {
+    task_call(htn, catalog, &words(line))
+}
+
+fn task_call(htn: &Htn, catalog: &ObjectCatalog, w: &[String]) -> Option<Result<(String, Vec<String>), String>> {
+    let mut start = 0;
+    while start < w.len() && POLITE.contains(&w[start].as_str()) {
+        start += 1;
+    }
+    let rest = &w[start..];
+    let mut names: Vec<(Vec<String>, String)> = htn.tasks.iter().map(|t| (words(&t.name), t.name.clone())).collect();
+    names.sort_by_key(|(ws, _)| std::cmp::Reverse(ws.len()));
+    let (len, task) = names.into_iter().find(|(ws, _)| !ws.is_empty() && rest.starts_with(ws)).map(|(ws, n)| (ws.len(), n))?;
+    let mut known: Vec<(Vec<String>, String)> = catalog.objects().iter().map(|o| (words(&o.name), o.name.clone())).collect();
+    known.sort_by_key(|(ws, _)| std::cmp::Reverse(ws.len()));
+    let mut objects = Vec::new();
+    let mut i = start + len;
+    while i < w.len() {
+        if let Some((ws, n)) = known.iter().find(|(ws, _)| !ws.is_empty() && w[i..].starts_with(ws)) {
+            objects.push(n.clone());
+            i += ws.len();
+        } else if FILLER.contains(&w[i].as_str()) || number(&w[i]).is_some() {
+            i += 1;
+        } else {
+            let unknown: Vec<&str> = w[i..].iter().take_while(|x| !FILLER.contains(&x.as_str())).map(|s| s.as_str()).collect();
+            return Some(Err(format!("There is no object called \"{}\" in the scene.", unknown.join(" "))));
+        }
+    }
+    Some(Ok((task, objects)))
 }
 
 fn capitalise(s: &str) -> String {
