@@ -5,7 +5,7 @@
 use crate::args::{EnvArgs, EnvKind, Physics, RewardType};
 use crate::error::EnvError;
 use crate::robot::{ACTION_DIM, Command, KinematicBot, RobotView, command, drive, view_of};
-use crate::task::TaskStep;
+use crate::task::{TaskStep, put_down_spot};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rand::{Rng, RngCore, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -277,7 +277,16 @@ impl EnvCore {
                     }
                 }
                 w.check_finite()?;
-                self.steps = vec![TaskStep::new(&w, &self.fixed.calls[0])?];
+                let call = &self.fixed.calls[0];
+                // Primitive-v0's put-down goes to a spot drawn on the free table away from where
+                // the object was picked up; TireRotation-v0's to the plan's, its spot in the file.
+                let spot = match (self.args.kind, call.primitive) {
+                    (EnvKind::Primitive, Primitive::PutDownNut | Primitive::PutDownTire) => {
+                        Some(put_down_spot(&w, w.id(&call.target)?, w.id(&call.reference)?, &mut rng)?)
+                    }
+                    _ => None,
+                };
+                self.steps = vec![TaskStep::new(&w, call, spot)?];
                 self.goal = self.steps[0].goal;
                 self.sim = Some(Sim::Dynamic(Box::new(w)));
             }
@@ -408,7 +417,7 @@ impl EnvCore {
                     reward = 1.0;
                     self.current += 1;
                     if self.current < self.fixed.calls.len() {
-                        self.steps[0] = TaskStep::new(w, &self.fixed.calls[self.current])?;
+                        self.steps[0] = TaskStep::new(w, &self.fixed.calls[self.current], None)?;
                         self.goal = self.steps[0].goal;
                         self.mark_goal();
                     }
@@ -466,6 +475,15 @@ impl EnvCore {
         }
         o.resize(self.obs.len(), 0.0);
         self.obs = o;
+    }
+
+    /// The dynamic world, for tests that move objects by hand.
+    #[cfg(test)]
+    pub(crate) fn world_mut_for_test(&mut self) -> Option<&mut World> {
+        match self.sim.as_mut() {
+            Some(Sim::Dynamic(w)) => Some(w),
+            _ => None,
+        }
     }
 
     /// The world, built on demand in the kinematic mode (to render or record).

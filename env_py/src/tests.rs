@@ -50,18 +50,43 @@ fn kinematic_arm_stays_within_its_limits() {
 }
 
 #[test]
-fn a_primitive_that_starts_holding_holds_and_scores_its_predicate() {
+fn a_put_down_succeeds_only_in_its_goal_region() {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
     let mut c = core(r#"{"kind": "primitive", "primitive": "PutDownNut"}"#);
     c.reset(Some(0)).unwrap();
     let mut squeeze = [0.0f32; 9];
     squeeze[8] = -1.0;
     c.step(&squeeze).unwrap();
     assert!(c.holding(), "the grasped nut is held");
-    // Opening the fingers drops the nut onto the table: PutDownNut is achieved.
+    let goal = c.goal();
+    let nut = c.scene().id("nut 1").unwrap();
+    let start = c.world_now().unwrap().object_pose(nut).translation.vector;
+    let across = (start - goal).xy().norm();
+    let [near, far] = crate::task::PUT_DOWN_SPOT_DISTANCE;
+    assert!((near - 1e-9..=far + 1e-9).contains(&across), "the goal spot is {across} m across from the pick-up");
+    // Opening the fingers drops the nut where it was picked up: not a put-down at the goal.
     let mut open = [0.0f32; 9];
     open[8] = 1.0;
+    let run = |c: &mut EnvCore, n: usize| (0..n).any(|_| c.step(&open).unwrap().terminated);
+    assert!(!run(&mut c, 80), "a dropped nut 10 cm or more from its goal spot is no success");
+    // Beside the goal spot, 1 cm beyond the tolerance, upright and at rest: still no success.
+    let place = |c: &mut EnvCore, at: Vector3<f64>, tilt: f64| {
+        let pose = Isometry3::from_parts(
+            Translation3::from(at + Vector3::new(0.0, 0.0, 0.001)),
+            UnitQuaternion::from_euler_angles(tilt, 0.0, 0.0),
+        );
+        c.world_mut_for_test().unwrap().set_object_pose(nut, &pose).unwrap();
+    };
+    let r = crate::task::PUT_DOWN_RADIUS_NUT;
+    place(&mut c, goal + Vector3::new(r + 0.01, 0.0, 0.0), 0.0);
+    assert!(!run(&mut c, 40), "{} m from the goal spot is outside its region", r + 0.01);
+    // On its side on the goal spot: no success.
+    place(&mut c, goal + Vector3::new(0.0, 0.0, 0.0085), std::f64::consts::FRAC_PI_2);
+    assert!(!run(&mut c, 40), "a nut on its side is not put down");
+    // On the goal spot, upright: success, with the bonus.
+    place(&mut c, goal, 0.0);
     let mut done = false;
-    for _ in 0..80 {
+    for _ in 0..40 {
         let o = c.step(&open).unwrap();
         if o.terminated {
             assert!(o.is_success && o.reward > 5.0);
@@ -69,7 +94,7 @@ fn a_primitive_that_starts_holding_holds_and_scores_its_predicate() {
             break;
         }
     }
-    assert!(done, "releasing the nut above its spot puts it down");
+    assert!(done, "a nut at rest on its goal spot, released, is put down");
 }
 
 #[test]

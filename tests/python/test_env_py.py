@@ -75,6 +75,38 @@ def test_every_primitive_starts_and_steps():
         env.close()
 
 
+def test_a_random_policy_rarely_succeeds_on_every_task():
+    # Issue 21: no task is solved by chance. 100 episodes of uniform random actions per task,
+    # each cut at 80 steps (2 s; opening the gripper used to "put down" an object in 11-27
+    # steps); `python -m slhap.evaluate` runs the full 400 and 6000 steps.
+    from slhap.evaluate import success_rate, tasks
+
+    for env_id, kwargs in tasks():
+        r = success_rate(env_id, "random", episodes=100, max_steps=80, seed=0, **kwargs)
+        print(f"    {env_id} {kwargs}: random policy {r['successes']} of 100 in {r['seconds']:.0f} s")
+        assert r["successes"] <= 5, r
+    # A put-down's goal spot lies 10-25 cm across the table from the held object.
+    for p in ["PutDownNut", "PutDownTire"]:
+        env = gym.make("slhap/Primitive-v0", primitive=p)
+        for seed in range(5):
+            obs, _ = env.reset(seed=seed)
+            across = float(np.linalg.norm(obs[57:59]))
+            assert 0.10 - 1e-6 <= across <= 0.25 + 1e-6, (p, seed, across)
+        env.close()
+
+
+def test_help_shows_the_index_tables_in_lines_that_fit():
+    import pydoc
+
+    text = pydoc.render_doc(gym.make("slhap/Primitive-v0").unwrapped, renderer=pydoc.plaintext)
+    for row in ["| 57-59 | goal minus target object position | -inf | inf    | m     | world |",
+                "| 8   | gripper", "## Starting State", "## Episode End", "## Version History", ">>> "]:
+        assert row in text, row
+    for cls in (slhap.YoubotReachEnv, slhap.PrimitiveEnv, slhap.TireRotationEnv):
+        long = [l for l in cls.__doc__.splitlines() if len(l) > 92]
+        assert not long, (cls.__name__, long)
+
+
 def test_starts_with_a_grasp_hold_the_object():
     for p in ["Screw", "Hang", "PutDownNut"]:
         env = gym.make("slhap/Primitive-v0", primitive=p)
