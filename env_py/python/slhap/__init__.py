@@ -12,6 +12,8 @@
 ``slhap.wrappers.RecordMcap(env, path)`` records episodes as MCAP files;
 ``slhap.read_mcap(file)`` reads one back as numpy arrays; ``slhap.validate(...)`` runs the
 closed loop (skills learned from demonstrations, executed by the youBot) and returns its report;
+``slhap.rerun`` converts a recording for Rerun with its geometry, ``slhap.evaluate`` measures
+policies' success, ``slhap.htn_plan`` solves an HDDL export with Aries;
 ``slhap.PassageProblem`` is a passage primitive's planning problem of Table 1 for outside
 planners (``env_py/bench/table1_ompl.py`` runs OMPL on it).
 """
