@@ -42,33 +42,26 @@ def _quat(o) -> list[float]:
     return [o.x, o.y, o.z, o.w] if (o.x, o.y, o.z, o.w) != (0, 0, 0, 0) else [0.0, 0.0, 0.0, 1.0]
 
 
+def _placed(pose, color) -> dict:
+    """A primitive's pose and colour as an archetype's arguments."""
+    p, o = pose.position, pose.orientation
+    return {"centers": [[p.x, p.y, p.z]], "quaternions": [_quat(o)], "colors": [_rgba(color)], "fill_mode": "solid"}
+
+
 def _log_entity(rr, base: str, e) -> int:
     """Logs one ``SceneEntity``'s shapes under ``base``; how many."""
+    half = lambda s: {"half_sizes": [[s.x / 2, s.y / 2, s.z / 2]]}  # noqa: E731
+    shapes = [
+        ("cube", e.cubes, rr.Boxes3D, lambda c: half(c.size)),
+        ("cylinder", e.cylinders, rr.Cylinders3D,
+         lambda c: {"lengths": [c.size.z], "radii": [max(c.size.x, c.size.y) / 2 * max(c.bottom_scale, c.top_scale, 1e-9)]}),
+        ("sphere", e.spheres, rr.Ellipsoids3D, lambda c: half(c.size)),
+    ]
     n = 0
-    for i, c in enumerate(e.cubes):
-        p = c.pose
-        rr.log(f"{base}/cube_{i}", rr.Boxes3D(
-            half_sizes=[[c.size.x / 2, c.size.y / 2, c.size.z / 2]],
-            centers=[[p.position.x, p.position.y, p.position.z]],
-            quaternions=[rr.Quaternion(xyzw=_quat(p.orientation))],
-            colors=[_rgba(c.color)], fill_mode="solid"), static=True)
-        n += 1
-    for i, c in enumerate(e.cylinders):
-        p = c.pose
-        rr.log(f"{base}/cylinder_{i}", rr.Cylinders3D(
-            lengths=[c.size.z], radii=[max(c.size.x, c.size.y) / 2 * max(c.bottom_scale, c.top_scale, 1e-9)],
-            centers=[[p.position.x, p.position.y, p.position.z]],
-            quaternions=[rr.Quaternion(xyzw=_quat(p.orientation))],
-            colors=[_rgba(c.color)], fill_mode="solid"), static=True)
-        n += 1
-    for i, s in enumerate(e.spheres):
-        p = s.pose
-        rr.log(f"{base}/sphere_{i}", rr.Ellipsoids3D(
-            half_sizes=[[s.size.x / 2, s.size.y / 2, s.size.z / 2]],
-            centers=[[p.position.x, p.position.y, p.position.z]],
-            quaternions=[rr.Quaternion(xyzw=_quat(p.orientation))],
-            colors=[_rgba(s.color)], fill_mode="solid"), static=True)
-        n += 1
+    for name, prims, archetype, size in shapes:
+        for i, c in enumerate(prims):
+            rr.log(f"{base}/{name}_{i}", archetype(**size(c), **_placed(c.pose, c.color)), static=True)
+            n += 1
     for i, t in enumerate(e.triangles):
         path = f"{base}/mesh_{i}"
         p = t.pose
