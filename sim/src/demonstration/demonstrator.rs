@@ -420,6 +420,17 @@ pub fn demonstrate(
         });
         timings.push(Timing { transition_start, core_start, core_end });
     }
+    // A stop can come within a sample interval (or a dropped frame) of the last completed
+    // primitive's end: record on until the frames cover it, so that a stopped recording holds
+    // all of every primitive its ground truth names (at most a second of simulated time).
+    if run.stopped {
+        let first = run.frames.first().map_or(0.0, |f| f.time);
+        let covered = spans.last().map_or(0.0, |s| s.end) + first;
+        let limit = run.world.time() + 1.0;
+        while run.frames.last().is_none_or(|f| f.time < covered - 1e-9) && run.world.time() < limit {
+            run.step()?;
+        }
+    }
     // The narration, now that the motion is known (its own random stream).
     let calls: Vec<PrimitiveCall> = spans.iter().map(|s| s.call.clone()).collect();
     let mut speech = ChaCha8Rng::seed_from_u64(derive(seed, 0x5350_4545_4348));
