@@ -134,10 +134,7 @@ pub fn parse_primitive(s: &str) -> Result<Primitive, UsageError> {
 }
 
 pub fn parse_variant(s: &str) -> Result<Variant, UsageError> {
-    Variant::ALL
-        .into_iter()
-        .find(|v| v.name() == s)
-        .ok_or_else(|| UsageError(format!("--variant `{s}`: expected one of {}", Variant::ALL.map(|v| v.name()).join(", "))))
+    Variant::parse(s).ok_or_else(|| UsageError(format!("--variant `{s}`: expected one of {}", Variant::ALL.map(|v| v.name()).join(", "))))
 }
 
 /// Parses `--perturb`.

@@ -199,7 +199,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let results = identify_users(&users, &IdentifyConfig::default(), &variants, false)?;
     let id_wall = t.elapsed().as_secs_f64();
     let table = table(&evaluations(&results, k));
-    let mut text = crate::text::identification::table_text(&table)?;
+    let mut text = table.to_string();
     let all_rows = variant_table(&all_evaluations(&results));
     text.push_str(&crate::text::identification::baseline_text(&all_rows)?);
     writeln!(

@@ -10,7 +10,9 @@
 pub mod args;
 pub mod core;
 pub mod error;
+mod generation;
 mod guard;
+mod identification;
 mod passage;
 mod pose;
 mod python;

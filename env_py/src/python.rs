@@ -547,12 +547,7 @@ fn validate_json(
     }
     let source = Source::parse(source)
         .ok_or_else(|| PyValueError::new_err(format!("source={source:?}: expected 'identified' or 'ground-truth'")))?;
-    let scene = match scene.as_deref() {
-        None => slhap_sim::Scene::default_scene(),
-        Some(s) if s.starts_with("builtin:") => slhap_sim::Scene::builtin(&s["builtin:".len()..]),
-        Some(path) => slhap_sim::Scene::load(std::path::Path::new(path)),
-    }
-    .map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
+    let scene = slhap_sim::Scene::from_argument(scene.as_deref()).map_err(|e| PyValueError::new_err(format!("scene: {e}")))?;
     let perception = slhap_sim::perception::PerceptionParams::multiple(perception)
         .map_err(|e| PyValueError::new_err(format!("perception={perception}: {e}")))?;
     let plan = match plan {
@@ -589,6 +584,11 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<crate::passage::PyPassageProblem>()?;
     m.add_function(wrap_pyfunction!(read_episode, m)?)?;
     m.add_function(wrap_pyfunction!(validate_json, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::generation::generation_jobs, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::generation::generate_job, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::identification::recording_users, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::identification::identify_job, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::identification::identification_table, m)?)?;
     m.add("ACTION_DIM", ACTION_DIM)?;
     m.add("ROBOT_OBS", ROBOT_OBS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

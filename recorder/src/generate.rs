@@ -2,10 +2,10 @@
 //! parallel on every core. A stop flag (set by the caller's Ctrl-C handler) finishes the
 //! files in progress with what is complete; progress goes to a callback.
 
-use crate::write::{WriteError, write_demonstration, write_partial_demonstration};
+use crate::write::{WriteError, write_demonstration, write_demonstration_to, write_partial_demonstration};
 use rayon::prelude::*;
 use slhap_sim::Scene;
-use slhap_sim::demonstration::{DemoConfig, DemoError, demonstrate_as_user, user_name};
+use slhap_sim::demonstration::{DemoConfig, DemoError, Demonstration, demonstrate_as_user, user_name};
 use slhap_sim::progress::{Counter, ProgressFn};
 use slhap_sim::task::Plan;
 use std::path::{Path, PathBuf};
@@ -105,6 +105,47 @@ pub fn file_name(plan: &str, user: usize) -> String {
     format!("{stem}_user{user}.mcap")
 }
 
+/// The jobs of a dataset of `plans` × `users`: (plan index, 0-based user), by plan then user.
+pub fn jobs(plans: usize, users: usize) -> Vec<(usize, usize)> {
+    (0..plans).flat_map(|p| (0..users).map(move |u| (p, u))).collect()
+}
+
+/// One file of a dataset made in memory: `plan` demonstrated by user `user` (0-based) of the
+/// dataset seeded `seed`, recorded to the bytes [`generate`] writes to
+/// `file_name(&plan.name, user + 1)` (a distributed driver ships them and writes the file).
+pub fn generate_in_memory(
+    scene: &Scene,
+    plan: &Plan,
+    seed: u64,
+    user: usize,
+    config: &DemoConfig,
+) -> Result<(Generated, Vec<u8>), GenerateError> {
+    let path = PathBuf::from(file_name(&plan.name, user + 1));
+    let demo = demonstrate_as_user(scene, plan, seed, user, config, None).map_err(|e| GenerateError::Demonstration {
+        plan: plan.name.clone(),
+        user: user_name(user),
+        message: e.to_string(),
+    })?;
+    let (stats, sink) = write_demonstration_to(std::io::Cursor::new(Vec::new()), &path, &demo)?;
+    Ok((Generated::of(path, plan, user, &demo, stats.bytes, true), sink.into_inner()))
+}
+
+impl Generated {
+    /// The report of `demo`, user `user` (0-based) of `plan`, written to `path` in `bytes`.
+    fn of(path: PathBuf, plan: &Plan, user: usize, demo: &Demonstration, bytes: u64, complete: bool) -> Generated {
+        Generated {
+            path,
+            plan: plan.name.clone(),
+            user: user + 1,
+            seconds: demo.duration(),
+            corrections: demo.ground_truth.iter().map(|g| g.corrections).sum(),
+            primitives: demo.ground_truth.len(),
+            bytes,
+            complete,
+        }
+    }
+}
+
 /// Generates `users` demonstrations of each plan into `out`. When `stop` is set, the files in
 /// progress are finished as partial recordings and [`GenerateError::Interrupted`] is returned.
 #[allow(clippy::too_many_arguments)]
@@ -119,7 +160,7 @@ pub fn generate(
     progress: ProgressFn,
 ) -> Result<Dataset, GenerateError> {
     std::fs::create_dir_all(out).map_err(|source| GenerateError::Folder { path: out.to_path_buf(), source })?;
-    let jobs: Vec<(usize, usize)> = (0..plans.len()).flat_map(|p| (0..users).map(move |u| (p, u))).collect();
+    let jobs = jobs(plans.len(), users);
     let never = AtomicBool::new(false);
     let stop = stop.unwrap_or(&never);
     let counter = Counter::new("generating demonstrations", jobs.len(), progress);
@@ -145,16 +186,7 @@ pub fn generate(
                 write_partial_demonstration(&path, &demo, "interrupted (Ctrl-C)")?
             };
             counter.inc();
-            Ok(Some(Generated {
-                path,
-                plan: plan.name.clone(),
-                user: u + 1,
-                seconds: demo.duration(),
-                corrections: demo.ground_truth.iter().map(|g| g.corrections).sum(),
-                primitives: demo.ground_truth.len(),
-                bytes: stats.bytes,
-                complete,
-            }))
+            Ok(Some(Generated::of(path, plan, u, &demo, stats.bytes, complete)))
         })
         .collect();
     let mut files = Vec::new();

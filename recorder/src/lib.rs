@@ -21,7 +21,7 @@ pub mod write;
 
 pub use dataset::{DEFAULT_PLANS, DatasetError, load_users, load_users_at, recording_files, scene_objects};
 pub use episode::{AgentAction, AgentObservation, AgentReward, Episode, EpisodeWriter, read_episode, read_episode_bytes};
-pub use generate::{Dataset, GenerateError, Generated, file_name, generate, generate_default};
+pub use generate::{Dataset, GenerateError, Generated, file_name, generate, generate_default, generate_in_memory};
 pub use meta::{RecordingStatus, TopicCounts};
 pub use read::{ReadError, ReadErrorKind, Recording, read_demonstration, read_recording, read_recording_bytes};
 pub use recover::{RecoveredFile, RecoveryReport, recover_bytes, recover_file};

@@ -4,7 +4,7 @@
 
 use crate::UsageError;
 use crate::args::parse_variant;
-use crate::text::identification::{table_text, variant_rows_text};
+use crate::text::identification::variant_rows_text;
 use clap::Args;
 use slhap_learning::identify::{IdentifyConfig, UserResult, Variant, all_evaluations, evaluations, identify_users, table, variant_table};
 use std::path::PathBuf;
@@ -134,7 +134,7 @@ pub fn run(a: IdentifyArgs) -> anyhow::Result<()> {
             return Ok(());
         }
         println!("Table I: {} on {} users", variants[0].name(), results.len());
-        print!("{}", table_text(&t)?);
+        print!("{t}");
     }
     if !unreconciled.is_empty() {
         println!("{} narrations the plans do not confirm were left out:", unreconciled.len());

@@ -1,26 +1,7 @@
 //! Tables I and II, the baselines beside them, and the noise sweep, as printed.
 
-use slhap_learning::identify::{Method, NoisePoint, Table, VariantRow};
+use slhap_learning::identify::{Method, NoisePoint, VariantRow};
 use std::fmt::Write as _;
-
-/// Prints Table I.
-pub fn table_text(t: &Table) -> Result<String, std::fmt::Error> {
-    let mut out = String::new();
-    writeln!(out, "{:<14} {:>13} {:>8} {:>14}", "primitive", "viable", "", "error mean (sd)")?;
-    for r in t.rows.iter().chain(std::iter::once(&t.all)) {
-        writeln!(
-            out,
-            "{:<14} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})",
-            r.primitive,
-            r.viable,
-            r.total,
-            100.0 * r.viable_fraction(),
-            r.error_mean,
-            r.error_sd
-        )?;
-    }
-    Ok(out)
-}
 
 /// Prints Table II's rows: method, steps, viable, error, and GrammarViz's false-positive rate.
 pub fn variant_rows_text(rows: &[VariantRow]) -> Result<String, std::fmt::Error> {

@@ -402,6 +402,26 @@ pub struct Table {
     pub all: TableRow,
 }
 
+impl std::fmt::Display for Table {
+    /// Table I as `slhap identify` prints it: primitive, viable / total, viable %, error mean (sd).
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        writeln!(f, "{:<14} {:>13} {:>8} {:>14}", "primitive", "viable", "", "error mean (sd)")?;
+        for r in self.rows.iter().chain(std::iter::once(&self.all)) {
+            writeln!(
+                f,
+                "{:<14} {:>6} / {:<4} {:>6.1} %   {:.3} ({:.3})",
+                r.primitive,
+                r.viable,
+                r.total,
+                100.0 * r.viable_fraction(),
+                r.error_mean,
+                r.error_sd
+            )?;
+        }
+        Ok(())
+    }
+}
+
 fn row<'a>(name: &str, items: impl Iterator<Item = &'a ScoredItem>) -> TableRow {
     let mut total = 0;
     let mut errors = Vec::new();

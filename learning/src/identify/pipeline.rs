@@ -71,6 +71,10 @@ impl Variant {
             Variant::AbcdeDensity => "abcde-density",
         }
     }
+    /// The variant of a command-line name ([`Variant::name`]).
+    pub fn parse(name: &str) -> Option<Variant> {
+        Variant::ALL.into_iter().find(|v| v.name() == name)
+    }
     /// The steps as Table II writes them, e.g. `A,B,C,D`.
     pub fn steps(self) -> &'static str {
         match self {

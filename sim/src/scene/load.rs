@@ -58,6 +58,16 @@ impl Scene {
         Scene::builtin("tire_mockup")
     }
 
+    /// The scene a command-line or API argument names: a scene file, `builtin:<name>`, or the
+    /// default scene when absent.
+    pub fn from_argument(arg: Option<&str>) -> Result<Scene, SceneError> {
+        match arg {
+            None => Scene::default_scene(),
+            Some(s) if s.starts_with("builtin:") => Scene::builtin(&s["builtin:".len()..]),
+            Some(path) => Scene::load(Path::new(path)),
+        }
+    }
+
     /// Parses scene text; `file` labels errors and referenced files are read
     /// from `dir`.
     pub fn from_toml(text: &str, file: &str, dir: &Path) -> Result<Scene, SceneError> {
