@@ -39,7 +39,7 @@ pub fn solve(python: &Path, planner: &str, domain: &Path, problem: &Path, timeou
     let out = cmd.output().with_context(|| format!("--python {}: cannot run it (expected a Python interpreter)", python.display()))?;
     let stderr = String::from_utf8_lossy(&out.stderr);
     let stderr = stderr.trim();
-    if stderr.contains("No module named slhap") {
+    if crate::python_bridge::lacks_slhap(stderr) {
         anyhow::bail!(
             "`{shown}`: --python {} has no `slhap` package (install it: pip install ./env_py unified-planning up-aries)",
             python.display()

@@ -9,6 +9,7 @@ mod output;
 mod pipeline;
 mod plots;
 mod progress;
+mod python_bridge;
 mod scene_arg;
 mod text;
 
@@ -76,6 +77,11 @@ enum Command {
     Htn {
         #[command(subcommand)]
         command: commands::htn::HtnCommand,
+    },
+    /// Export recordings to the formats robot-learning code loads (a LeRobot dataset).
+    Export {
+        #[command(subcommand)]
+        command: commands::export::ExportCommand,
     },
     /// Rank the relevance templates of move demonstrations (seed 002); with
     /// --experiments, the four experiments of its section 5.5.
@@ -164,6 +170,7 @@ fn main() -> ExitCode {
         Command::Study(a) => commands::study::run(a),
         Command::Teach(a) => commands::teach::run(a),
         Command::Htn { command } => commands::htn::run(command),
+        Command::Export { command } => commands::export::run(command),
         Command::Recommend(a) => commands::recommend::run(a),
         Command::Plot { command } => commands::plot::run(command),
         Command::Bench { command } => commands::bench::run(command),

@@ -8,6 +8,7 @@
 #![warn(missing_docs)]
 
 pub mod args;
+mod arrays;
 pub mod core;
 pub mod error;
 mod generation;

@@ -584,6 +584,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<crate::passage::PyPassageProblem>()?;
     m.add_function(wrap_pyfunction!(read_episode, m)?)?;
     m.add_function(wrap_pyfunction!(validate_json, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::arrays::recording_arrays, m)?)?;
     m.add_function(wrap_pyfunction!(crate::generation::generation_jobs, m)?)?;
     m.add_function(wrap_pyfunction!(crate::generation::generate_job, m)?)?;
     m.add_function(wrap_pyfunction!(crate::identification::recording_users, m)?)?;

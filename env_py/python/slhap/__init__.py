@@ -15,7 +15,9 @@ closed loop (skills learned from demonstrations, executed by the youBot) and ret
 ``slhap.rerun`` converts a recording for Rerun with its geometry, ``slhap.evaluate`` measures
 policies' success, ``slhap.htn_plan`` solves an HDDL export with Aries;
 ``slhap.PassageProblem`` is a passage primitive's planning problem of Table 1 for outside
-planners (``env_py/bench/table1_ompl.py`` runs OMPL on it).
+planners (``env_py/bench/table1_ompl.py`` runs OMPL on it); ``slhap.distributed`` generates
+datasets and identifies primitives on a Ray cluster, ``slhap.lerobot`` exports recordings as
+LeRobot datasets.
 """
 
 from __future__ import annotations
