@@ -100,7 +100,7 @@ pub mod recording_keys {
 }
 
 /// Key of the `/scene` entity metadata entry that lists the entity's shapes
-/// (JSON list of `{"order": n, "id": "..."}`, cubes first, then cylinders).
+/// (JSON list of `{"order": n, "id": "..."}`, cubes first, then cylinders, then spheres).
 pub const SCENE_SHAPES_KEY: &str = "slhap.shapes";
 /// Parent frame of every `/tf` transform.
 pub const WORLD_FRAME: &str = "world";

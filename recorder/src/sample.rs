@@ -157,7 +157,9 @@ pub fn sample_demonstration(seed: u64, frames: usize) -> Demonstration {
         .iter()
         .enumerate()
         .map(|(j, name)| {
-            let kind = if name.starts_with("table") || name == "hand" || name.contains("link") {
+            let kind = if name == "hand" {
+                VisualKind::Sphere { diameter: 0.04 }
+            } else if name.starts_with("table") || name.contains("link") {
                 VisualKind::Cube { size: [0.05 + 0.01 * j as f64, 0.04, 0.03] }
             } else {
                 VisualKind::Cylinder { diameter: 0.01 + 0.002 * j as f64, height: 0.02 }

@@ -1,12 +1,12 @@
 //! The scene's shapes as one `/scene` message: a `foxglove.SceneUpdate` with one
-//! frame-locked entity per frame that has shapes (cubes and cylinders, lifetime 0). The
+//! frame-locked entity per frame that has shapes (cubes, cylinders and spheres, lifetime 0). The
 //! entity's `slhap.shapes` metadata keeps each shape's id and place in the original list,
 //! so the reader gives back exactly the `VisualShape`s that were written.
 
 use crate::layout::SCENE_SHAPES_KEY;
 use crate::time::timestamp;
 use foxglove::messages::{
-    Color, CubePrimitive, CylinderPrimitive, Duration, KeyValuePair, Pose, Quaternion, SceneEntity, SceneUpdate, Vector3,
+    Color, CubePrimitive, CylinderPrimitive, Duration, KeyValuePair, Pose, Quaternion, SceneEntity, SceneUpdate, SpherePrimitive, Vector3,
 };
 use foxglove::{Decode, Encode};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
@@ -41,6 +41,7 @@ fn check_shape(s: &VisualShape) -> Result<(), String> {
         && match &s.kind {
             VisualKind::Cube { size } => size.iter().all(|v| v.is_finite() && *v >= 0.0),
             VisualKind::Cylinder { diameter, height } => diameter.is_finite() && height.is_finite() && *diameter >= 0.0 && *height >= 0.0,
+            VisualKind::Sphere { diameter } => diameter.is_finite() && *diameter >= 0.0,
         };
     if numbers_ok { Ok(()) } else { Err(format!("shape `{}` of frame `{}` has a non-finite or negative number", s.id, s.frame)) }
 }
@@ -48,12 +49,12 @@ fn check_shape(s: &VisualShape) -> Result<(), String> {
 /// Encodes the scene of `visuals`, logged at `log_time`, into `buf` (cleared first).
 pub(crate) fn encode_scene(buf: &mut Vec<u8>, visuals: &[VisualShape], log_time: u64) -> Result<(), String> {
     let stamp = timestamp(log_time);
-    // Frames in order of their first shape; each keeps its cube and cylinder tags apart
-    // so the tag list can read cubes first, then cylinders.
-    let mut entities: Vec<(SceneEntity, Vec<ShapeTag>, Vec<ShapeTag>)> = Vec::new();
+    // Frames in order of their first shape; each keeps its cube, cylinder and sphere tags
+    // apart so the tag list can read cubes first, then cylinders, then spheres.
+    let mut entities: Vec<(SceneEntity, [Vec<ShapeTag>; 3])> = Vec::new();
     for (order, s) in visuals.iter().enumerate() {
         check_shape(s)?;
-        let k = match entities.iter().position(|(e, _, _)| e.frame_id == s.frame) {
+        let k = match entities.iter().position(|(e, _)| e.frame_id == s.frame) {
             Some(k) => k,
             None => {
                 let e = SceneEntity {
@@ -64,11 +65,11 @@ pub(crate) fn encode_scene(buf: &mut Vec<u8>, visuals: &[VisualShape], log_time:
                     frame_locked: true,
                     ..Default::default()
                 };
-                entities.push((e, Vec::new(), Vec::new()));
+                entities.push((e, Default::default()));
                 entities.len() - 1
             }
         };
-        let (e, cube_tags, cylinder_tags) = &mut entities[k];
+        let (e, tags) = &mut entities[k];
         let tag = ShapeTag { order, id: s.id.clone() };
         match s.kind {
             VisualKind::Cube { size } => {
@@ -77,7 +78,7 @@ pub(crate) fn encode_scene(buf: &mut Vec<u8>, visuals: &[VisualShape], log_time:
                     size: Some(Vector3 { x: size[0], y: size[1], z: size[2] }),
                     color: Some(color_msg(s.color)),
                 });
-                cube_tags.push(tag);
+                tags[0].push(tag);
             }
             VisualKind::Cylinder { diameter, height } => {
                 e.cylinders.push(CylinderPrimitive {
@@ -87,13 +88,21 @@ pub(crate) fn encode_scene(buf: &mut Vec<u8>, visuals: &[VisualShape], log_time:
                     top_scale: 1.0,
                     color: Some(color_msg(s.color)),
                 });
-                cylinder_tags.push(tag);
+                tags[1].push(tag);
+            }
+            VisualKind::Sphere { diameter } => {
+                e.spheres.push(SpherePrimitive {
+                    pose: Some(pose_msg(&s.pose)),
+                    size: Some(Vector3 { x: diameter, y: diameter, z: diameter }),
+                    color: Some(color_msg(s.color)),
+                });
+                tags[2].push(tag);
             }
         }
     }
     let mut update = SceneUpdate { deletions: Vec::new(), entities: Vec::with_capacity(entities.len()) };
-    for (mut e, mut tags, cylinder_tags) in entities {
-        tags.extend(cylinder_tags);
+    for (mut e, tags) in entities {
+        let tags: Vec<ShapeTag> = tags.into_iter().flatten().collect();
         let value = serde_json::to_string(&tags).map_err(|e| e.to_string())?;
         e.metadata.push(KeyValuePair { key: SCENE_SHAPES_KEY.to_string(), value });
         update.entities.push(e);
@@ -136,13 +145,14 @@ pub(crate) fn decode_scene(data: &[u8], log_time: u64) -> Result<Vec<VisualShape
             .ok_or_else(|| format!("entity `{}` has no `{SCENE_SHAPES_KEY}` metadata", e.id))?;
         let tags: Vec<ShapeTag> =
             serde_json::from_str(&tags_json.value).map_err(|err| format!("entity `{}`: bad `{SCENE_SHAPES_KEY}`: {err}", e.id))?;
-        if tags.len() != e.cubes.len() + e.cylinders.len() {
+        if tags.len() != e.cubes.len() + e.cylinders.len() + e.spheres.len() {
             return Err(format!(
-                "entity `{}` tags {} shapes but has {} cubes and {} cylinders",
+                "entity `{}` tags {} shapes but has {} cubes, {} cylinders and {} spheres",
                 e.id,
                 tags.len(),
                 e.cubes.len(),
-                e.cylinders.len()
+                e.cylinders.len(),
+                e.spheres.len()
             ));
         }
         let mut tags = tags.into_iter();
@@ -171,6 +181,25 @@ pub(crate) fn decode_scene(data: &[u8], log_time: u64) -> Result<Vec<VisualShape
                 return Err(format!("{what} has an elliptic base ({} x {}), which the layout does not use", size.x, size.y));
             }
             let kind = VisualKind::Cylinder { diameter: size.x, height: size.z };
+            shapes.push((
+                tag.order,
+                VisualShape {
+                    frame: e.frame_id.clone(),
+                    pose: pose_of(c.pose, &what)?,
+                    color: color_of(c.color, &what)?,
+                    id: tag.id,
+                    kind,
+                },
+            ));
+        }
+        for c in e.spheres {
+            let tag = tags.next().expect("one tag per sphere");
+            let what = format!("sphere `{}`", tag.id);
+            let size = c.size.ok_or_else(|| format!("{what} lacks its size"))?;
+            if size.x != size.y || size.x != size.z {
+                return Err(format!("{what} is an ellipsoid ({} x {} x {}), which the layout does not use", size.x, size.y, size.z));
+            }
+            let kind = VisualKind::Sphere { diameter: size.x };
             shapes.push((
                 tag.order,
                 VisualShape {
@@ -215,11 +244,14 @@ mod tests {
             shape("table", "table/box", VisualKind::Cube { size: [1.0, 0.5, 0.75] }, 0.375),
             shape("nut 1", "nut 1/marker", VisualKind::Cube { size: [0.001, 0.001, 0.001] }, 0.02),
             shape("tire", "tire/disc", VisualKind::Cylinder { diameter: 0.3, height: 0.02 }, 0.01),
+            shape("nut 1", "nut 1/ball", VisualKind::Sphere { diameter: 0.04 }, 0.0),
         ];
         let mut buf = Vec::new();
         encode_scene(&mut buf, &visuals, 42).unwrap();
         let update = SceneUpdate::decode(buf.as_slice()).unwrap();
         assert_eq!(update.entities.len(), 3);
+        assert_eq!(update.entities[0].spheres.len(), 1);
+        assert_eq!(update.entities[0].spheres[0].size.unwrap().z, 0.04);
         let nut = &update.entities[0];
         assert_eq!((nut.frame_id.as_str(), nut.cubes.len(), nut.cylinders.len()), ("nut 1", 1, 1));
         assert!(nut.frame_locked);

@@ -25,6 +25,9 @@ for k, mcap in enumerate(sys.argv[1:]):
     assert re.search(r"/world/nut_1 - data columns: \[Transform3D", out)
     if k == 0:
         assert counts["texts"] > 0 and "TextLog:text" in out, counts
+    else:
+        # A Gymnasium episode's goal: the renderer's ball, a sphere in /scene.
+        assert re.search(r"/world/goal/sphere_0 - data columns: \[[^]]*Ellipsoids3D", out), out[-3000:]
     print(f"{mcap}: {counts['transforms']} transforms, {counts['shapes']} shapes, {counts['texts']} narration lines in {rrd.name}")
 bad = subprocess.run([sys.executable, "-m", "slhap.rerun", "/nonexistent.mcap"], capture_output=True, text=True)
 assert bad.returncode != 0 and "/nonexistent.mcap" in bad.stderr, bad.stderr

@@ -277,6 +277,11 @@ pub enum VisualKind {
         /// Height (m).
         height: f64,
     },
+    /// A sphere centred at the shape's pose.
+    Sphere {
+        /// Diameter (m).
+        diameter: f64,
+    },
 }
 
 /// A shape attached to a tracked frame.

@@ -93,9 +93,10 @@ pub fn scene_visuals(scene: &Scene) -> Vec<VisualShape> {
     if scene.hand.is_some() {
         v.push(VisualShape {
             frame: "hand".into(),
-            id: "hand/palm".into(),
-            kind: VisualKind::Cube { size: [0.03, 0.08, 0.02] },
-            pose: z_at(0.03),
+            id: "hand/ball".into(),
+            // The renderer's ball: one marker for the hand (and an env's goal) everywhere.
+            kind: VisualKind::Sphere { diameter: 2.0 * crate::render::HAND_RADIUS },
+            pose: Isometry3::identity(),
             color: [0.93, 0.72, 0.6, 1.0],
         });
     }

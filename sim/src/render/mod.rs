@@ -8,3 +8,7 @@ mod raycast;
 pub use camera::Camera;
 pub use image::Image;
 pub use raycast::{Frame, PixelOwner, render};
+
+/// Radius of the ball that marks the demonstrator's hand (and an env's goal) in renders and in
+/// recordings' `/scene` (m).
+pub const HAND_RADIUS: f64 = 0.02;

@@ -68,7 +68,7 @@ fn items(world: &World) -> Vec<Item> {
     }
     if let Ok(h) = world.hand_pose() {
         let pose = pose_to_world(&h);
-        let shape = SharedShape::ball(len_to_world(0.02));
+        let shape = SharedShape::ball(len_to_world(super::HAND_RADIUS));
         v.push(Item { aabb: shape.compute_aabb(&pose), pose, shape, color: [0.93, 0.72, 0.60], owner: PixelOwner::Hand });
     }
     v
