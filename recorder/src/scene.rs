@@ -155,61 +155,30 @@ pub(crate) fn decode_scene(data: &[u8], log_time: u64) -> Result<Vec<VisualShape
                 e.spheres.len()
             ));
         }
-        let mut tags = tags.into_iter();
-        for c in e.cubes {
-            // True invariant: the length check above leaves one tag per primitive.
-            let tag = tags.next().expect("one tag per cube");
-            let what = format!("cube `{}`", tag.id);
-            let size = c.size.ok_or_else(|| format!("{what} lacks its size"))?;
-            let kind = VisualKind::Cube { size: [size.x, size.y, size.z] };
-            shapes.push((
-                tag.order,
-                VisualShape {
-                    frame: e.frame_id.clone(),
-                    pose: pose_of(c.pose, &what)?,
-                    color: color_of(c.color, &what)?,
-                    id: tag.id,
-                    kind,
-                },
-            ));
-        }
-        for c in e.cylinders {
-            let tag = tags.next().expect("one tag per cylinder");
-            let what = format!("cylinder `{}`", tag.id);
-            let size = c.size.ok_or_else(|| format!("{what} lacks its size"))?;
-            if size.x != size.y {
-                return Err(format!("{what} has an elliptic base ({} x {}), which the layout does not use", size.x, size.y));
-            }
-            let kind = VisualKind::Cylinder { diameter: size.x, height: size.z };
-            shapes.push((
-                tag.order,
-                VisualShape {
-                    frame: e.frame_id.clone(),
-                    pose: pose_of(c.pose, &what)?,
-                    color: color_of(c.color, &what)?,
-                    id: tag.id,
-                    kind,
-                },
-            ));
-        }
-        for c in e.spheres {
-            let tag = tags.next().expect("one tag per sphere");
-            let what = format!("sphere `{}`", tag.id);
-            let size = c.size.ok_or_else(|| format!("{what} lacks its size"))?;
-            if size.x != size.y || size.x != size.z {
-                return Err(format!("{what} is an ellipsoid ({} x {} x {}), which the layout does not use", size.x, size.y, size.z));
-            }
-            let kind = VisualKind::Sphere { diameter: size.x };
-            shapes.push((
-                tag.order,
-                VisualShape {
-                    frame: e.frame_id.clone(),
-                    pose: pose_of(c.pose, &what)?,
-                    color: color_of(c.color, &what)?,
-                    id: tag.id,
-                    kind,
-                },
-            ));
+        // The primitives in the tags' order: cubes, then cylinders, then spheres.
+        let prims = e
+            .cubes
+            .into_iter()
+            .map(|c| ("cube", c.pose, c.color, c.size))
+            .chain(e.cylinders.into_iter().map(|c| ("cylinder", c.pose, c.color, c.size)))
+            .chain(e.spheres.into_iter().map(|c| ("sphere", c.pose, c.color, c.size)));
+        for (tag, (name, pose, color, size)) in tags.into_iter().zip(prims) {
+            let what = format!("{name} `{}`", tag.id);
+            let size = size.ok_or_else(|| format!("{what} lacks its size"))?;
+            let kind = match name {
+                "cube" => VisualKind::Cube { size: [size.x, size.y, size.z] },
+                "cylinder" if size.x != size.y => {
+                    return Err(format!("{what} has an elliptic base ({} x {}), which the layout does not use", size.x, size.y));
+                }
+                "cylinder" => VisualKind::Cylinder { diameter: size.x, height: size.z },
+                _ if size.x != size.y || size.x != size.z => {
+                    return Err(format!("{what} is an ellipsoid ({} x {} x {}), which the layout does not use", size.x, size.y, size.z));
+                }
+                _ => VisualKind::Sphere { diameter: size.x },
+            };
+            let shape =
+                VisualShape { frame: e.frame_id.clone(), pose: pose_of(pose, &what)?, color: color_of(color, &what)?, id: tag.id, kind };
+            shapes.push((tag.order, shape));
         }
     }
     shapes.sort_by_key(|(order, _)| *order);
