@@ -21,7 +21,8 @@ speed-up and Ray's overhead per task.
 Without ``--address`` a local Ray cluster of ``--workers`` CPUs (default: every core) is
 started for the run; with one (``auto``, or ``ray://HOST:10001``) the run joins that cluster.
 Plans and scene files travel with the tasks as text, so workers on other machines need only
-the ``slhap`` package. Each task uses one core (``RAYON_NUM_THREADS=1`` in its runtime env).
+the ``slhap`` package. Each task uses one core (``RAYON_NUM_THREADS=1``: in the environment of a
+local cluster's raylet, in the runtime env of a joined cluster).
 
 ``SLHAP_TEST_KILL_ONCE=DIR`` is a test hook: the first task to finish creates ``DIR/killed`` and
 kills its worker process before it returns, so that Ray must retry it.
@@ -62,8 +63,22 @@ def _connect(address: str | None, workers: int | None) -> float:
     if address:
         ray.init(address=address, runtime_env={"env_vars": env}, log_to_driver=False)
     else:
-        n = workers or os.cpu_count() or 1
-        ray.init(address="local", num_cpus=n, include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": env})
+        # A local cluster's workers inherit the environment of the raylet that ray.init starts:
+        # with the variables set there instead of in a runtime env, the workers Ray starts ahead
+        # are the ones the tasks use (overhead per task 0.15 s -> 0.05 s here). The driver's own
+        # environment is restored once the cluster runs.
+        env.setdefault("RAY_USAGE_STATS_ENABLED", os.environ.get("RAY_USAGE_STATS_ENABLED", "0"))
+        saved = {k: os.environ.get(k) for k in env}
+        os.environ.update(env)
+        try:
+            n = workers or os.cpu_count() or 1
+            ray.init(address="local", num_cpus=n, include_dashboard=False, log_to_driver=False)
+        finally:
+            for k, v in saved.items():
+                if v is None:
+                    os.environ.pop(k, None)
+                else:
+                    os.environ[k] = v
     return time.perf_counter() - t
 
 
@@ -81,14 +96,18 @@ def _maybe_die() -> None:
     os._exit(1)
 
 
-def _generate_task(job: dict[str, Any], seed: int, scene: dict[str, Any]) -> tuple[bytes, dict[str, Any]]:
+def _generate_task(job: dict[str, Any], seed: int, scene: dict[str, Any]) -> tuple[Any, dict[str, Any]]:
     t = time.perf_counter()
     data, info = _native.generate_job(
         job["source"], job["text"], job["user"], seed, scene["scene"], scene["scene_text"], scene["scene_files"]
     )
     info["task_seconds"] = time.perf_counter() - t
     _maybe_die()
-    return data, info
+    # As a NumPy array the bytes travel out of band: the driver reads them from the object
+    # store's shared memory without a copy.
+    import numpy as np
+
+    return np.frombuffer(data, dtype=np.uint8), info
 
 
 def _identify_task(user: str, files: list[tuple[str, bytes]], variant: str) -> dict[str, Any]:
@@ -99,8 +118,8 @@ def _identify_task(user: str, files: list[tuple[str, bytes]], variant: str) -> d
     return r
 
 
-def _write_whole(path: Path, data: bytes) -> None:
-    """Writes ``data`` to ``path`` so that ``path`` is either absent or complete."""
+def _write_whole(path: Path, data: Any) -> None:
+    """Writes ``data`` (bytes or a buffer) to ``path`` so that ``path`` is either absent or complete."""
     tmp = path.with_name(f".{path.name}.{os.getpid()}.part")
     try:
         with open(tmp, "wb") as f:
