@@ -182,13 +182,14 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
     // learned from identified demonstrations, screws a nut on through the wheel and off again,
     // puts it down, unhangs the wheel, does the same on the right hub and puts the wheel back
     // on the table: main1 end to end, each primitive judged by the physics.
-    // Planner seeds 0-2 on the default dataset, seeds the executor was tuned on: the closing
-    // notes report main1 on held-out demonstration seeds, each from its own dataset.
-    let out = run(&["validate", "--main1", "3", "--json"]);
+    // Planner seeds 0 and 1 on the default dataset, seeds the executor was tuned on (2026-12-25:
+    // seeds 0-2 all 14 of 14): the closing notes report main1 on held-out demonstration seeds,
+    // each from its own dataset. Two seeds, not three, keep the test command under 20 minutes.
+    let out = run(&["validate", "--main1", "2", "--json"]);
     assert!(out.status.success(), "slhap validate: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
     let plans = v["main1"].as_array().unwrap();
-    assert_eq!(plans.len(), 3);
+    assert_eq!(plans.len(), 2);
     let first = [
         "PickUpTire(tire, table)",
         "Hang(tire, left hub)",
@@ -198,7 +199,7 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
         "PutDownNut(nut 1, table)",
         "Unhang(tire, left hub)",
     ];
-    for r in &plans[..3] {
+    for r in plans {
         let results = r["results"].as_array().unwrap();
         assert!(results.len() >= first.len(), "{r}");
         for (x, call) in results.iter().zip(first) {
@@ -224,6 +225,6 @@ fn main1_is_executed_by_the_youbot_through_the_hung_wheel() {
         }
     }
     let whole = plans.iter().filter(|r| r["results"].as_array().unwrap().iter().filter(|x| x["success"] == true).count() == 14).count();
-    println!("main1 end to end in {whole} of 3 planner seeds");
-    assert!(whole >= 2, "main1 end to end in only {whole} of 3 planner seeds");
+    println!("main1 end to end in {whole} of 2 planner seeds");
+    assert_eq!(whole, 2, "main1 end to end in only {whole} of 2 planner seeds");
 }

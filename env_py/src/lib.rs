@@ -20,6 +20,7 @@ mod python;
 pub mod recording;
 pub mod robot;
 pub mod task;
+mod video;
 
 pub use args::{EnvArgs, EnvKind};
 pub use core::{EnvCore, StepOutcome};

@@ -582,6 +582,7 @@ fn native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyVecCore>()?;
     m.add_class::<PyEpisodeRecorder>()?;
     m.add_class::<crate::passage::PyPassageProblem>()?;
+    m.add_class::<crate::video::PyRecordingRenderer>()?;
     m.add_function(wrap_pyfunction!(read_episode, m)?)?;
     m.add_function(wrap_pyfunction!(validate_json, m)?)?;
     m.add_function(wrap_pyfunction!(crate::arrays::recording_arrays, m)?)?;

@@ -4,8 +4,9 @@
 use crate::UsageError;
 use anyhow::Context;
 use clap::{Args, Subcommand};
+use std::io::{Read, Write};
 use std::path::PathBuf;
-use std::process::Command;
+use std::process::{Command, Stdio};
 
 /// `slhap export …`.
 #[derive(Subcommand)]
@@ -28,7 +29,14 @@ pub struct LerobotArgs {
     /// info.json's robot_type (default: kuka_youbot, or human_demonstrator for demonstrations).
     #[arg(long)]
     robot_type: Option<String>,
-    /// The Python interpreter with the `slhap` package, pyarrow and pandas.
+    /// Also render every frame (the CPU ray caster, the envs' camera) and write the videos as
+    /// `observation.images.scene` (AV1 through PyAV, as LeRobot encodes).
+    #[arg(long)]
+    video: bool,
+    /// Size of the rendered frames, WIDTHxHEIGHT (even numbers).
+    #[arg(long, default_value = "320x240")]
+    video_size: String,
+    /// The Python interpreter with the `slhap` package, pyarrow and pandas (and PyAV for --video).
     #[arg(long, default_value = "python3")]
     python: PathBuf,
     /// Print the report as JSON.
@@ -54,11 +62,37 @@ fn lerobot(a: LerobotArgs) -> anyhow::Result<()> {
     if let Some(r) = &a.robot_type {
         cmd.args(["--robot-type", r]);
     }
+    if a.video {
+        cmd.arg("--video");
+    }
+    cmd.args(["--video-size", &a.video_size]);
     if a.json {
         cmd.arg("--json");
     }
-    let out = cmd.output().with_context(|| format!("--python {}: cannot run it (expected a Python interpreter)", a.python.display()))?;
-    let stderr = String::from_utf8_lossy(&out.stderr);
+    // stderr is passed through as it comes (the rendering's progress bar) and kept for the
+    // error message.
+    let mut child = cmd
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .with_context(|| format!("--python {}: cannot run it (expected a Python interpreter)", a.python.display()))?;
+    let mut err_pipe = child.stderr.take().context("the exporter's stderr")?;
+    let relay = std::thread::spawn(move || {
+        let mut kept = Vec::new();
+        let mut buf = [0u8; 4096];
+        let mut to = std::io::stderr();
+        while let Ok(n) = err_pipe.read(&mut buf) {
+            if n == 0 {
+                break;
+            }
+            let _ = to.write_all(&buf[..n]);
+            kept.extend_from_slice(&buf[..n]);
+        }
+        kept
+    });
+    let out = child.wait_with_output().context("waiting for the exporter")?;
+    let kept = relay.join().unwrap_or_default();
+    let stderr = String::from_utf8_lossy(&kept);
     if crate::python_bridge::lacks_slhap(&stderr) {
         return Err(UsageError(format!(
             "--python {} has no `slhap` package (install it: pip install './env_py[lerobot]')",
@@ -67,8 +101,8 @@ fn lerobot(a: LerobotArgs) -> anyhow::Result<()> {
         .into());
     }
     if !out.status.success() {
-        let message = stderr.trim().strip_prefix("error: ").unwrap_or(stderr.trim()).to_string();
-        return Err(UsageError(message).into());
+        // Its own message (naming the file or argument) has been passed through above.
+        return Err(UsageError(format!("python -m slhap.lerobot stopped ({}): its message is above", out.status)).into());
     }
     print!("{}", String::from_utf8_lossy(&out.stdout));
     Ok(())

@@ -9,7 +9,11 @@ samples' frames marked seen; an execution: one row per /youbot/joint_states samp
 Gymnasium episode: one row per /agent/action); timestamps that rise by 1/fps from 0;
 contiguous indices matching meta/episodes; stats.json equal to the statistics of the written
 data; tasks and subtasks that resolve; the ground-truth labels of a demonstration on its
-primitives' spans. A mixed export and a non-empty folder are refused with the file named.
+primitives' spans. With `--video`, the Gymnasium episodes' rendered frames: one AV1 file per
+episode that PyAV decodes to one frame per row at the rows' timestamps, each close to the frame
+rendered afresh at that time, with LeRobot's video info, episode keys and per-channel stats. A
+mixed export, a non-empty folder and a bad `--video-size` are refused with the file or argument
+named.
 
 Usage: test_lerobot.py SLHAP ART DEMOS_DIR EXECUTION.mcap EPISODES_DIR
 """
@@ -28,7 +32,7 @@ slhap_bin, art = sys.argv[1], Path(sys.argv[2])
 sources = {"demonstrations": Path(sys.argv[3]), "execution": Path(sys.argv[4]), "gym": Path(sys.argv[5])}
 python = sys.executable
 art.mkdir(parents=True, exist_ok=True)
-for stale in ("demonstrations", "execution", "gym", "mixed"):
+for stale in ("demonstrations", "execution", "gym", "mixed", "video", "bad_video"):
     shutil.rmtree(art / stale, ignore_errors=True)
 PRIMITIVES = ["PickUpNut", "PutDownNut", "Screw", "Unscrew", "PickUpTire", "PutDownTire", "Hang", "Unhang"]
 
@@ -70,7 +74,8 @@ def check(name, root, files):
     data_files = sorted((root / "data").glob("chunk-*/file-*.parquet"))
     assert data_files, "no data files"
     data = pq.read_table(data_files)
-    features = info["features"]
+    videos = {k: ft for k, ft in info["features"].items() if ft["dtype"] == "video"}
+    features = {k: ft for k, ft in info["features"].items() if ft["dtype"] != "video"}
     assert set(data.column_names) == set(features), (set(data.column_names) ^ set(features))
     for k, ft in features.items():
         assert arrow_type_ok(data.schema.field(k).type, ft), (name, k, data.schema.field(k).type, ft)
@@ -117,8 +122,40 @@ def check(name, root, files):
         assert s["count"] == [data.num_rows], (k, s["count"])
         for stat, v in (("min", x.min(0)), ("max", x.max(0)), ("mean", x.mean(0)), ("std", x.std(0)), ("q50", np.quantile(x, 0.5, axis=0))):
             assert np.allclose(s[stat], v, rtol=1e-5, atol=1e-6), (name, k, stat)
-    print(f"{name}: {len(eps)} episodes, {data.num_rows} rows at {fps} fps, {len(features)} features, "
+    for k, ft in videos.items():
+        check_video(root, info, k, ft, eps, col["timestamp"], stats[k])
+    print(f"{name}: {len(eps)} episodes, {data.num_rows} rows at {fps} fps, {len(features)} features, {len(videos)} videos, "
           f"{len(tasks['task'])} tasks, {len(subtasks['subtask'])} subtasks: layout, types, rows, timestamps and stats agree")
+
+
+def check_video(root, info, key, ft, eps, timestamps, stats):
+    import av
+    from slhap import _native
+
+    h, w, c = ft["shape"]
+    assert c == 3 and ft["info"]["video.codec"] == "av1" and ft["info"]["video.fps"] == info["fps"], ft
+    assert (ft["info"]["video.height"], ft["info"]["video.width"]) == (h, w), ft
+    assert np.array(stats["mean"]).shape == (3, 1, 1) and stats["count"] == [info["total_frames"]], stats
+    assert (np.array(stats["min"]) <= np.array(stats["mean"])).all() and (np.array(stats["mean"]) <= np.array(stats["max"])).all()
+    for e in eps:
+        path = root / info["video_path"].format(video_key=key, chunk_index=e[f"videos/{key}/chunk_index"],
+                                                file_index=e[f"videos/{key}/file_index"])
+        assert abs(e[f"videos/{key}/to_timestamp"] - e[f"videos/{key}/from_timestamp"] - e["length"] / info["fps"]) < 1e-9
+        with av.open(str(path)) as f:
+            frames = [(float(fr.time), fr.to_ndarray(format="rgb24")) for fr in f.decode(video=0)]
+        a, b = e["dataset_from_index"], e["dataset_to_index"]
+        assert len(frames) == b - a, (path, len(frames), b - a)
+        assert np.allclose([t for t, _ in frames], timestamps[a:b] + e[f"videos/{key}/from_timestamp"], atol=1e-4), path
+        # Frame k shows the state at row k: it is near the same state rendered afresh (AV1 is
+        # lossy) and farther from the other end of the episode (the robot moved).
+        source = next(p for p in sources["gym"].glob("*.mcap") if p.name == e["source"])
+        t0 = _native.recording_arrays(str(source))["observation_time"][0]
+        fresh = _native.RecordingRenderer(str(source), w, h).render(np.array([t0 + timestamps[a + 0], t0 + timestamps[b - 1]]))
+        near = np.abs(frames[-1][1].astype(float) - fresh[1]).mean()
+        far = np.abs(frames[-1][1].astype(float) - fresh[0]).mean()
+        assert near < 6 and near < far, (path, near, far)
+        print(f"  {path.relative_to(root)}: {len(frames)} frames {w}x{h}, last frame {near:.1f} from its fresh render "
+              f"(the first frame's: {far:.1f}) in mean absolute level")
 
 
 for name, src in sources.items():
@@ -126,6 +163,12 @@ for name, src in sources.items():
     root, report = export(name, src)
     assert report["episodes"] == len(files), (name, report["episodes"], len(files))
     check(name, root, files)
+
+root, report = export("video", sources["gym"], "--video", "--video-size", "96x72")
+assert len(report["videos"]) == report["episodes"], report
+check("video", root, sorted(sources["gym"].glob("*.mcap")))
+bad_size = export("bad_video", sources["gym"], "--video", "--video-size", "95x72", ok=False)
+assert bad_size.returncode == 2 and "--video-size 95x72" in bad_size.stderr, bad_size.stderr[-500:]
 
 bad = export("demonstrations", sources["gym"], ok=False)
 assert bad.returncode == 2 and "not empty" in bad.stderr, bad.stderr[-500:]

@@ -26,7 +26,16 @@ plan's steps as the narration phrases them); ``subtask_index`` (``meta/subtasks.
 the narration in force at the frame: the innermost task an execution announced last, or the
 demonstrator's last utterance. Parquet is written with pyarrow (tables with pandas);
 ``meta/stats.json`` and each episode's ``stats/...`` are LeRobot's (min, max, mean, std,
-count, q01-q99) over the written data. No videos (``--video`` is not supported yet).
+count, q01-q99) over the written data.
+
+``--video`` adds ``observation.images.scene``: each frame rendered from the recording (its
+attached scene put in the recorded state: objects, hand, the youBot's joints) by the CPU ray
+caster from the Gymnasium envs' camera, ``--video-size`` pixels (default 320x240), encoded
+as LeRobot encodes (AV1 by libsvtav1 through PyAV, yuv420p, ``g`` 2, ``crf`` 30), one file per
+episode at ``videos/observation.images.scene/chunk-CCC/file-FFF.mp4``. Its stats are per
+channel in [0, 1] (shape 3 x 1 x 1 as LeRobot's): min, max, mean and std over every frame,
+quantiles over up to 100 frames per episode (the dataset's: the episodes' weighted by frames,
+as LeRobot aggregates them).
 """
 
 from __future__ import annotations
@@ -48,6 +57,15 @@ CODEBASE_VERSION = "v3.0"
 #: LeRobot's defaults: files per chunk folder, and the size a data file grows to.
 CHUNKS_SIZE = 1000
 DATA_FILE_SIZE_MB = 100
+#: The rendered frames' feature, LeRobot's video path, encoder and its options (LeRobot's defaults).
+VIDEO_KEY = "observation.images.scene"
+VIDEO_PATH = "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4"
+VIDEO_CODEC = "libsvtav1"
+VIDEO_OPTIONS = {"g": "2", "crf": "30"}
+#: Frames rendered per call into the extension (the progress bar's step).
+_RENDER_BATCH = 32
+#: Frames per episode that the image quantiles are computed over.
+_QUANTILE_FRAMES = 100
 #: The ground-truth label's classes, in ``ground_truth.primitive``'s order.
 PRIMITIVES = ["PickUpNut", "PutDownNut", "Screw", "Unscrew", "PickUpTire", "PutDownTire", "Hang", "Unhang"]
 QUANTILES = {"q01": 0.01, "q10": 0.10, "q50": 0.50, "q90": 0.90, "q99": 0.99}
@@ -123,7 +141,8 @@ def _subtask_at(onsets: np.ndarray, texts: list[str], times: np.ndarray, before:
 
 def episode(path: str | os.PathLike) -> dict[str, Any]:
     """One recording as LeRobot frames: ``kind``, ``fps``, ``task``, ``subtasks`` (per frame),
-    ``columns`` (feature -> array, one row per frame) and ``names`` (feature -> names)."""
+    ``columns`` (feature -> array, one row per frame), ``names`` (feature -> names) and
+    ``times`` (each frame's time on the recording's clock, s)."""
     label = str(path)
     try:
         r = _native.recording_arrays(label)
@@ -171,6 +190,7 @@ def episode(path: str | os.PathLike) -> dict[str, Any]:
         done = np.zeros(len(src), dtype=bool)
         done[-1] = True
         cols["next.done"] = done
+        frame_times = t
     elif r["kind"] == "episode":
         jt, jp = r["joint_time"], r["joint_positions"]
         if len(jt) == 0:
@@ -210,6 +230,7 @@ def episode(path: str | os.PathLike) -> dict[str, Any]:
         said = sorted(((o, text[len(_STARTING):] if text.startswith(_STARTING) else text) for o, _, text in r["narration"]), key=lambda s: s[0])
         task = said[0][1] if said else plan_task
         subtasks = _subtask_at(np.array([s[0] for s in said]), [s[1] for s in said], times, task)
+        frame_times = times
     else:
         raise ExportError(f"{label}: a {r['kind']} recording: expected a demonstration or an episode")
     n = len(subtasks)
@@ -218,7 +239,7 @@ def episode(path: str | os.PathLike) -> dict[str, Any]:
             raise ExportError(f"{label}: {k} has {len(v)} rows for {n} frames")
     kind = "demonstration" if r["kind"] == "demonstration" else "youbot"
     return {"kind": kind, "fps": fps, "task": task, "subtasks": subtasks, "columns": cols, "names": names,
-            "source": label, "source_frames": int(len(r["frame_time"]))}
+            "source": label, "source_frames": int(len(r["frame_time"])), "times": np.asarray(frame_times, dtype=np.float64)}
 
 
 def _dtype(a: np.ndarray) -> str:
@@ -236,10 +257,117 @@ def _stats(a: np.ndarray) -> dict[str, list]:
     return {k: np.asarray(v).tolist() for k, v in s.items()}
 
 
-def export(sources: Iterable[str | os.PathLike], out: str | os.PathLike, robot_type: str | None = None) -> dict[str, Any]:
-    """Writes the recordings ``sources`` (files or folders) as a LeRobot dataset at ``out``.
+def video_size(text: str) -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` as (width, height): even numbers from 2 to 4096 (yuv420p)."""
+    try:
+        w, h = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise ExportError(f"--video-size {text}: expected WIDTHxHEIGHT, such as 320x240") from None
+    if not all(2 <= v <= 4096 and v % 2 == 0 for v in (w, h)):
+        raise ExportError(f"--video-size {text}: expected even widths and heights from 2 to 4096")
+    return w, h
 
-    Returns ``{"root", "episodes", "frames", "fps", "tasks", "subtasks", "files", "seconds"}``.
+
+class _ImageStats:
+    """Per-channel statistics of uint8 RGB frames as LeRobot's, in [0, 1]: exact min, max, mean
+    and std over every frame added, quantiles over the frames at ``sample`` indices."""
+
+    def __init__(self, frames: int):
+        self.n = 0
+        self.lo = np.full(3, np.inf)
+        self.hi = np.full(3, -np.inf)
+        self.sum = np.zeros(3)
+        self.sq = np.zeros(3)
+        self.sample = set(np.linspace(0, frames - 1, min(frames, _QUANTILE_FRAMES)).round().astype(int).tolist())
+        self.kept: list[np.ndarray] = []
+        self.frames = 0
+
+    def add(self, imgs: np.ndarray, first: int) -> None:
+        x = imgs.reshape(-1, 3).astype(np.float64) / 255.0
+        self.n += len(x)
+        self.lo = np.minimum(self.lo, x.min(0))
+        self.hi = np.maximum(self.hi, x.max(0))
+        self.sum += x.sum(0)
+        self.sq += (x * x).sum(0)
+        self.frames += len(imgs)
+        for k, img in enumerate(imgs):
+            if first + k in self.sample:
+                self.kept.append(img.reshape(-1, 3))
+
+    def result(self) -> dict[str, list]:
+        mean = self.sum / self.n
+        std = np.sqrt(np.maximum(self.sq / self.n - mean * mean, 0.0))
+        kept = np.concatenate(self.kept).astype(np.float64) / 255.0
+        qs = np.quantile(kept, list(QUANTILES.values()), axis=0)
+        s = {"min": self.lo, "max": self.hi, "mean": mean, "std": std}
+        s.update({k: q for k, q in zip(QUANTILES, qs)})
+        out = {k: np.asarray(v).reshape(3, 1, 1).tolist() for k, v in s.items()}
+        out["count"] = [self.frames]
+        return out
+
+
+def _merge_image_stats(per_episode: list[dict[str, list]]) -> dict[str, list]:
+    """The dataset's image stats from its episodes': min of mins, max of maxes, the pooled mean
+    and std, quantiles weighted by frames (LeRobot's aggregation)."""
+    n = np.array([e["count"][0] for e in per_episode], dtype=np.float64)
+    arr = {k: np.array([e[k] for e in per_episode], dtype=np.float64) for k in per_episode[0] if k != "count"}
+    w = (n / n.sum()).reshape(-1, 1, 1, 1)
+    mean = (arr["mean"] * w).sum(0)
+    var = ((arr["std"] ** 2 + (arr["mean"] - mean) ** 2) * w).sum(0)
+    out = {"min": arr["min"].min(0), "max": arr["max"].max(0), "mean": mean, "std": np.sqrt(var)}
+    out.update({k: (arr[k] * w).sum(0) for k in QUANTILES})
+    res = {k: v.tolist() for k, v in out.items()}
+    res["count"] = [int(n.sum())]
+    return res
+
+
+def _write_video(source: str, times: np.ndarray, fps: int, size: tuple[int, int], path: Path, bar) -> dict[str, list]:
+    """Renders the recording ``source`` at ``times`` and encodes the frames into ``path``; the
+    frames' stats."""
+    try:
+        import av
+    except ImportError as e:
+        raise ExportError(f"--video needs PyAV ({e}): pip install av") from None
+    # SVT-AV1 prints its configuration at info level; errors only.
+    os.environ.setdefault("SVT_LOG", "1")
+    renderer = _native.RecordingRenderer(source, size[0], size[1])
+    stats = _ImageStats(len(times))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with av.open(str(path), "w") as out:
+        stream = out.add_stream(VIDEO_CODEC, fps, options=dict(VIDEO_OPTIONS))
+        stream.pix_fmt = "yuv420p"
+        stream.width, stream.height = size
+        for first in range(0, len(times), _RENDER_BATCH):
+            imgs = renderer.render(np.ascontiguousarray(times[first:first + _RENDER_BATCH]))
+            stats.add(imgs, first)
+            for img in imgs:
+                for packet in stream.encode(av.VideoFrame.from_ndarray(img, format="rgb24")):
+                    out.mux(packet)
+            bar.update(len(imgs))
+        for packet in stream.encode():
+            out.mux(packet)
+    return stats.result()
+
+
+def _video_info(path: Path) -> dict[str, Any]:
+    """``info.json``'s video info of the file at ``path``, read back as LeRobot reads it."""
+    import av
+
+    with av.open(str(path)) as c:
+        v = c.streams.video[0]
+        return {"video.height": v.height, "video.width": v.width, "video.codec": v.codec_context.codec.canonical_name,
+                "video.pix_fmt": v.pix_fmt, "video.is_depth_map": False, "video.fps": int(v.base_rate),
+                "video.channels": 3, "has_audio": False}
+
+
+def export(sources: Iterable[str | os.PathLike], out: str | os.PathLike, robot_type: str | None = None,
+           video: bool = False, size: tuple[int, int] = (320, 240), quiet: bool = True) -> dict[str, Any]:
+    """Writes the recordings ``sources`` (files or folders) as a LeRobot dataset at ``out``;
+    with ``video``, rendered frames of ``size`` (width, height) as ``observation.images.scene``
+    (a progress bar on stderr unless ``quiet``).
+
+    Returns ``{"root", "episodes", "frames", "fps", "tasks", "subtasks", "files", "videos",
+    "seconds", "video_seconds"}``.
     Raises :class:`ExportError` naming the file when a source cannot be read or does not match
     the first one's kind, rate or features."""
     import pandas as pd
@@ -247,6 +375,8 @@ def export(sources: Iterable[str | os.PathLike], out: str | os.PathLike, robot_t
     import pyarrow.parquet as pq
 
     t0 = time.perf_counter()
+    if video:
+        video_size(f"{size[0]}x{size[1]}")
     files = _files(sources)
     root = Path(out)
     if root.exists() and any(root.iterdir()):
@@ -336,6 +466,29 @@ def export(sources: Iterable[str | os.PathLike], out: str | os.PathLike, robot_t
     finally:
         if writer is not None:
             writer.close()
+    videos: list[str] = []
+    video_seconds = 0.0
+    image_stats: dict[str, list] | None = None
+    video_info: dict[str, Any] | None = None
+    if video:
+        from tqdm import tqdm
+
+        tv = time.perf_counter()
+        per_episode = []
+        with tqdm(total=total, desc="rendering", unit="frame", disable=quiet, file=sys.stderr) as bar:
+            for i, (e, row) in enumerate(zip(eps, episode_rows)):
+                c, f = divmod(i, CHUNKS_SIZE)
+                rel = VIDEO_PATH.format(video_key=VIDEO_KEY, chunk_index=c, file_index=f)
+                st = _write_video(e["source"], e["times"], fps, size, root / rel, bar)
+                videos.append(rel)
+                per_episode.append(st)
+                row.update({f"videos/{VIDEO_KEY}/chunk_index": c, f"videos/{VIDEO_KEY}/file_index": f,
+                            f"videos/{VIDEO_KEY}/from_timestamp": 0.0, f"videos/{VIDEO_KEY}/to_timestamp": row["length"] / fps})
+                for stat, v in st.items():
+                    row[f"stats/{VIDEO_KEY}/{stat}"] = v
+        image_stats = _merge_image_stats(per_episode)
+        video_info = _video_info(root / videos[0])
+        video_seconds = time.perf_counter() - tv
     meta = root / "meta"
     (meta / "episodes/chunk-000").mkdir(parents=True, exist_ok=True)
     pq.write_table(pa.Table.from_pylist(episode_rows), meta / "episodes/chunk-000/file-000.parquet")
@@ -344,6 +497,10 @@ def export(sources: Iterable[str | os.PathLike], out: str | os.PathLike, robot_t
         meta / "subtasks.parquet"
     )
     stats = {k: _stats(np.concatenate(v)) for k, v in all_cols.items()}
+    if image_stats is not None:
+        stats[VIDEO_KEY] = image_stats
+        features[VIDEO_KEY] = {"dtype": "video", "shape": [size[1], size[0], 3], "names": ["height", "width", "channels"],
+                               "info": video_info}
     (meta / "stats.json").write_text(json.dumps(stats, indent=2))
     info = {
         "codebase_version": CODEBASE_VERSION,
@@ -357,13 +514,14 @@ def export(sources: Iterable[str | os.PathLike], out: str | os.PathLike, robot_t
         "fps": fps,
         "splits": {"train": f"0:{len(eps)}"},
         "data_path": "data/chunk-{chunk_index:03d}/file-{file_index:03d}.parquet",
-        "video_path": None,
+        "video_path": VIDEO_PATH if video else None,
         "features": features,
         "primitives": PRIMITIVES,
     }
     (meta / "info.json").write_text(json.dumps(info, indent=4))
     return {"root": str(root), "episodes": len(eps), "frames": total, "fps": fps, "tasks": list(tasks),
-            "subtasks": len(subtasks), "files": written, "seconds": time.perf_counter() - t0,
+            "subtasks": len(subtasks), "files": written, "videos": videos, "seconds": time.perf_counter() - t0,
+            "video_seconds": video_seconds,
             "source_frames": [e["source_frames"] for e in eps]}
 
 
@@ -373,14 +531,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("sources", nargs="+", help="MCAP files or folders of them")
     ap.add_argument("--out", required=True, help="the dataset's folder (new or empty)")
     ap.add_argument("--robot-type", help="info.json's robot_type (default: kuka_youbot, or human_demonstrator)")
-    ap.add_argument("--video", action="store_true", help="rendered camera frames (not supported yet)")
+    ap.add_argument("--video", action="store_true", help="also render every frame and write the videos (AV1, PyAV)")
+    ap.add_argument("--video-size", default="320x240", help="rendered frame size WIDTHxHEIGHT (default 320x240)")
     ap.add_argument("--json", action="store_true", help="print the report as JSON")
     a = ap.parse_args(argv)
-    if a.video:
-        print("error: --video: rendered camera frames are not supported yet", file=sys.stderr)
-        return 2
     try:
-        r = export(a.sources, a.out, a.robot_type)
+        r = export(a.sources, a.out, a.robot_type, a.video, video_size(a.video_size), quiet=a.json)
     except ExportError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
@@ -391,7 +547,8 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(r, indent=2))
     else:
         print(f"wrote {r['root']}: {r['episodes']} episodes, {r['frames']} frames at {r['fps']} fps, "
-              f"{len(r['tasks'])} tasks, {r['subtasks']} subtasks, {len(r['files'])} data files, in {r['seconds']:.1f} s")
+              f"{len(r['tasks'])} tasks, {r['subtasks']} subtasks, {len(r['files'])} data files, "
+              f"{len(r['videos'])} videos, in {r['seconds']:.1f} s")
     return 0
 
 

@@ -4,6 +4,7 @@
 mod config;
 pub(crate) mod groups;
 mod hand;
+mod show;
 mod trace;
 
 pub use config::WorldConfig;
