@@ -222,6 +222,10 @@ pub struct PipelineArgs {
     /// Users of the dataset.
     #[arg(long, default_value_t = 9)]
     pub users: usize,
+    /// Seeded perturbations of the scene the execution stage runs besides the scene itself
+    /// (the standard run's 9 make the 10 scenes of its per-primitive table; at most 1000).
+    #[arg(long, default_value_t = 9)]
+    pub perturb: usize,
     /// Seed of the dataset and of everything learned and executed.
     #[command(flatten)]
     pub common: Common,

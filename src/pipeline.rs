@@ -14,8 +14,6 @@ use std::path::{Path, PathBuf};
 
 /// Trials per cell of the pipeline's Table 1 (`slhap plan-bench` runs 50).
 const PIPELINE_TRIALS: usize = 5;
-/// Perturbed scenes the pipeline executes the nut primitives in, besides the default one.
-const PIPELINE_PERTURBED: usize = 9;
 /// Time limit per trial of the pipeline's Table 1 (s).
 const PIPELINE_TIME_LIMIT: f64 = 2.0;
 
@@ -98,6 +96,9 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let mut figs = Figures { out: a.out.clone(), list: Vec::new() };
     let mut recordings: Vec<PathBuf> = Vec::new();
     let progress = !json;
+    if a.perturb > 1000 {
+        return Err(crate::UsageError(format!("--perturb {}: expected at most 1000", a.perturb)).into());
+    }
     let scene = crate::scene_arg::load_scene(a.scene.as_deref())?;
     let rel = |p: &Path| p.strip_prefix(&a.out).unwrap_or(p).to_path_buf();
 
@@ -270,8 +271,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
 
     // Execution: the youBot executes the nut primitives, Screw and Unscrew
     // with the TSR chains learned above from user 1's identified
-    // trajectories, in the default scene and PIPELINE_PERTURBED seeded
-    // perturbations.
+    // trajectories, in the default scene and `--perturb` seeded perturbations.
     let t = std::time::Instant::now();
     // Pick-ups and put-downs are learned from their identified occurrences (the hand's
     // approach, the lift, the descent, the release and the retreat).
@@ -279,9 +279,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let bar = crate::progress::Bar::new(progress);
     let perception = slhap_sim::perception::PerceptionParams::default();
     let runs =
-        slhap_execute::validate::run_scenes(&scene, &skills, &(0..=PIPELINE_PERTURBED).collect::<Vec<_>>(), seed, &perception, &|p| {
-            bar.report(p)
-        })?;
+        slhap_execute::validate::run_scenes(&scene, &skills, &(0..=a.perturb).collect::<Vec<_>>(), seed, &perception, &|p| bar.report(p))?;
     drop(bar);
     let execution = slhap_execute::validate::summarise(&runs);
     // The learned command "add three nuts to the right hub" (taught in the
@@ -315,7 +313,8 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     stages.push(("execution".into(), t.elapsed().as_secs_f64()));
     sections.push(
         format!(
-            "execution (the youBot executes the nut's and the wheel's primitives learned from user 1's identified trajectories in the default scene and {PIPELINE_PERTURBED} perturbed ones, the taught command and the plan main1 from the learned hierarchy)"
+            "execution (the youBot executes the nut's and the wheel's primitives learned from user 1's identified trajectories in the default scene and {} perturbed ones, the taught command and the plan main1 from the learned hierarchy)",
+            a.perturb
         ),
         crate::text::validation::summary_text(&execution)?
             + &crate::text::validation::command_text(&command)?

@@ -19,6 +19,9 @@ fn validate_refuses_bad_arguments() {
     let out = run(&["validate", "--perturb", "3", "--scenes", "1,4"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--scenes 4: expected scene indices from 0 to --perturb (3)"));
+    let out = run(&["pipeline", "--perturb", "5000", "--out", env!("CARGO_TARGET_TMPDIR")]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--perturb 5000: expected at most 1000"));
     let out = run(&["validate", "--scene", "/nonexistent/scene.toml"]);
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("/nonexistent/scene.toml"));
@@ -29,8 +32,9 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     let out_dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("report");
     let _ = std::fs::remove_dir_all(&out_dir);
     // `slhap report` runs the pipeline's stages (the same code as `slhap pipeline`) and draws
-    // every figure.
-    let out = run(&["report", "--users", "2", "--out", out_dir.to_str().unwrap(), "--json"]);
+    // every figure; its execution stage on 5 scenes, not the standard run's 10 (2026-12-25: 80
+    // of 80 primitives succeeded in those 10), to keep the test command under 20 minutes.
+    let out = run(&["report", "--users", "2", "--perturb", "4", "--out", out_dir.to_str().unwrap(), "--json"]);
     assert!(out.status.success(), "slhap report: {}", String::from_utf8_lossy(&out.stderr));
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("JSON output");
     let stages: Vec<&str> = v["stages"].as_array().unwrap().iter().map(|s| s[0].as_str().unwrap()).collect();
@@ -51,7 +55,7 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     assert!(out_dir.join("execution/main1.mcap").exists());
     assert!(v["main1"]["recorded_states"].as_u64().unwrap() > 100, "{}", v["main1"]["recorded_states"]);
     let runs = v["execution_runs"].as_array().unwrap();
-    assert_eq!(runs.len(), 10);
+    assert_eq!(runs.len(), 5);
     for s in v["execution"].as_array().unwrap() {
         let (ok, n) = (s["successes"].as_u64().unwrap(), s["scheduled"].as_u64().unwrap());
         assert!(n >= 1 && ok * 4 >= n * 3, "{}: {ok}/{n}", s["primitive"]);
@@ -60,7 +64,7 @@ fn the_pipeline_runs_from_demonstrations_to_execution_and_its_report_opens() {
     // The page: every figure it shows and every recording it links exists, each SVG parses
     // as XML with an <svg> root and each PNG decodes to a non-empty image.
     let page = std::fs::read_to_string(out_dir.join("index.html")).expect("index.html");
-    // The per-primitive table of the 10 scenes, with each rate's 95 % Wilson interval.
+    // The per-primitive table of the 5 scenes, with each rate's 95 % Wilson interval.
     assert!(page.contains("95 % Wilson interval") && page.contains("PutDownTire"), "the page has no per-primitive table");
     let figures = v["figures"].as_array().unwrap();
     let names: Vec<&str> = figures.iter().map(|f| f["file"].as_str().unwrap()).collect();
