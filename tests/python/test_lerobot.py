@@ -11,7 +11,8 @@ contiguous indices matching meta/episodes; stats.json equal to the statistics of
 data; tasks and subtasks that resolve; the ground-truth labels of a demonstration on its
 primitives' spans. With `--video`, the Gymnasium episodes' rendered frames: one AV1 file per
 episode that PyAV decodes to one frame per row at the rows' timestamps, each close to the frame
-rendered afresh at that time, with LeRobot's video info, episode keys and per-channel stats. A
+rendered afresh at that time, with LeRobot's video info, episode keys and per-channel stats, and
+the same bytes from a second export. A
 mixed export, a non-empty folder and a bad `--video-size` are refused with the file or argument
 named.
 
@@ -32,7 +33,7 @@ slhap_bin, art = sys.argv[1], Path(sys.argv[2])
 sources = {"demonstrations": Path(sys.argv[3]), "execution": Path(sys.argv[4]), "gym": Path(sys.argv[5])}
 python = sys.executable
 art.mkdir(parents=True, exist_ok=True)
-for stale in ("demonstrations", "execution", "gym", "mixed", "video", "bad_video"):
+for stale in ("demonstrations", "execution", "gym", "mixed", "video", "video_again", "bad_video"):
     shutil.rmtree(art / stale, ignore_errors=True)
 PRIMITIVES = ["PickUpNut", "PutDownNut", "Screw", "Unscrew", "PickUpTire", "PutDownTire", "Hang", "Unhang"]
 
@@ -167,6 +168,12 @@ for name, src in sources.items():
 root, report = export("video", sources["gym"], "--video", "--video-size", "96x72")
 assert len(report["videos"]) == report["episodes"], report
 check("video", root, sorted(sources["gym"].glob("*.mcap")))
+again, _ = export("video_again", sources["gym"], "--video", "--video-size", "96x72")
+tree = sorted(p.relative_to(root) for p in root.rglob("*") if p.is_file())
+assert tree == sorted(p.relative_to(again) for p in again.rglob("*") if p.is_file()), "a second export wrote other files"
+for rel in tree:
+    assert (root / rel).read_bytes() == (again / rel).read_bytes(), f"{rel}: a second export wrote other bytes"
+print(f"video: a second export gave the same bytes in all {len(tree)} files")
 bad_size = export("bad_video", sources["gym"], "--video", "--video-size", "95x72", ok=False)
 assert bad_size.returncode == 2 and "--video-size 95x72" in bad_size.stderr, bad_size.stderr[-500:]
 
