@@ -5,7 +5,9 @@ every file must have the bytes `slhap generate` writes for the same seed, and no
 be in the folder. The test hook `SLHAP_TEST_KILL_ONCE` kills one worker after its task has
 done its work and before it returns: Ray must retry that task, and the result must still be
 identical. Then identification maps over the users on Ray, and its Table I must equal
-`slhap identify`'s over the same recordings; and bad arguments raise errors naming them.
+`slhap identify`'s over the same recordings; generation again on a cluster started by `ray
+start --head` and joined with `--address` (the variables in the job's runtime env); and bad
+arguments raise errors naming them. (`ray stop` at the end stops every Ray of this user.)
 
 Usage: test_distributed.py SLHAP ART
 """
@@ -59,6 +61,33 @@ assert theirs["unreconciled"] == ours["unreconciled"]
 assert [u["user"] for u in theirs["users"]] == [u["user"] for u in ours["users"]]
 assert ours["table"]["all"]["total"] == 32, ours["table"]["all"]
 print(f"identification: Table I on Ray equals slhap identify's ({ours['table']['all']['viable']} / 32 viable)")
+
+# Joining a running cluster (`--address`): a head node started by `ray start`, the variables in
+# the job's runtime env; the same bytes again.
+import socket
+
+with socket.socket() as sock:
+    sock.bind(("127.0.0.1", 0))
+    port = sock.getsockname()[1]
+ray_bin = str(Path(python).with_name("ray"))
+joined = art / "joined"
+joined.mkdir(exist_ok=True)
+for f in joined.iterdir():
+    f.unlink()
+run([ray_bin, "start", "--head", "--port", str(port), "--num-cpus", "2", "--include-dashboard", "false",
+     "--disable-usage-stats"])
+try:
+    address = f"127.0.0.1:{port}"
+    report = json.loads(run([python, "-m", "slhap.distributed", "generate", "--plans", "main1,main2", "--users", "4",
+                             "--seed", "5", "--out", str(joined), "--address", address, "--json"]))
+    assert report["workers"] == 2, report["workers"]
+    assert sorted(p.name for p in joined.iterdir()) == names
+    for n in names:
+        assert (cli / n).read_bytes() == (joined / n).read_bytes(), f"{n}: the joined cluster's bytes differ from slhap generate's"
+finally:
+    subprocess.run([ray_bin, "stop", "--force"], capture_output=True)
+print(f"joined cluster ({address}): 8 files byte-identical to slhap generate "
+      f"({report['wall_seconds']:.1f} s, overhead {report['overhead_per_task']:.2f} s per task)")
 
 # Bad input: errors name the argument, before any cluster starts.
 for args, needle in [((["nosuchplan"], 2, None), "plans"), ((["main1"], 0, None), "users"),
