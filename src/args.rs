@@ -126,6 +126,17 @@ impl CaseArgs {
     }
 }
 
+/// Most scenes or runs a command repeats (`--perturb`, `--command`, `--main1`).
+pub const MAX_RUNS: usize = 1000;
+
+/// An error naming the argument `name` if its count `n` is above [`MAX_RUNS`].
+pub fn at_most_runs(name: &str, n: usize) -> Result<(), UsageError> {
+    if n > MAX_RUNS {
+        return Err(UsageError(format!("{name} {n}: expected at most {MAX_RUNS}")));
+    }
+    Ok(())
+}
+
 /// Parses one of the four passage primitives.
 pub fn parse_primitive(s: &str) -> Result<Primitive, UsageError> {
     Primitive::parse(s)
@@ -223,7 +234,8 @@ pub struct PipelineArgs {
     #[arg(long, default_value_t = 9)]
     pub users: usize,
     /// Seeded perturbations of the scene the execution stage runs besides the scene itself
-    /// (the standard run's 9 make the 10 scenes of its per-primitive table; at most 1000).
+    /// (the standard run's 9 make the 10 scenes of its per-primitive table; at most
+    /// [`MAX_RUNS`]).
     #[arg(long, default_value_t = 9)]
     pub perturb: usize,
     /// Seed of the dataset and of everything learned and executed.

@@ -96,9 +96,7 @@ pub fn run_pipeline(a: &PipelineArgs, figures: bool) -> anyhow::Result<Outcome> 
     let mut figs = Figures { out: a.out.clone(), list: Vec::new() };
     let mut recordings: Vec<PathBuf> = Vec::new();
     let progress = !json;
-    if a.perturb > 1000 {
-        return Err(crate::UsageError(format!("--perturb {}: expected at most 1000", a.perturb)).into());
-    }
+    crate::args::at_most_runs("--perturb", a.perturb)?;
     let scene = crate::scene_arg::load_scene(a.scene.as_deref())?;
     let rel = |p: &Path| p.strip_prefix(&a.out).unwrap_or(p).to_path_buf();
 

@@ -9,16 +9,18 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use slhap_sim::World;
 use slhap_sim::demonstration::Demonstration;
-use slhap_sim::render::render;
+use slhap_sim::render::{Camera, render};
 use std::path::PathBuf;
 
 /// Renders the states of one recording (`RecordingRenderer(path, width, height)`).
 #[pyclass(name = "RecordingRenderer", module = "slhap._native")]
 pub(crate) struct PyRecordingRenderer {
     demo: Demonstration,
+    /// The times of the recording's `/tf` frames and of its joint states (s).
+    frame_times: Vec<f64>,
+    joint_times: Vec<f64>,
     world: World,
-    width: u32,
-    height: u32,
+    camera: Camera,
 }
 
 /// The index of the last sample at or before `t` (the first before any), from sample times.
@@ -31,11 +33,8 @@ impl PyRecordingRenderer {
     /// Reads `path` and builds the world of its attached scene; images are `width` × `height`.
     #[new]
     fn new(py: Python<'_>, path: PathBuf, width: u32, height: u32) -> PyResult<Self> {
-        if !(2..=4096).contains(&width) || !(2..=4096).contains(&height) || width % 2 != 0 || height % 2 != 0 {
-            return Err(PyValueError::new_err(format!(
-                "video size {width}x{height}: expected even widths and heights from 2 to 4096 (the videos are yuv420p)"
-            )));
-        }
+        let camera = camera(width, height);
+        camera.validate().map_err(|e| PyValueError::new_err(format!("RecordingRenderer({width}, {height}): {e}")))?;
         let label = path.display().to_string();
         let (demo, world) = py
             .detach(|| {
@@ -49,35 +48,34 @@ impl PyRecordingRenderer {
                 })
             })
             .map_err(|e| PyValueError::new_err(format!("{label}: {}", e.to_string().replace("invalid argument `path`: ", ""))))?;
-        Ok(PyRecordingRenderer { demo, world, width, height })
+        let frame_times = demo.frames.iter().map(|f| f.time).collect();
+        let joint_times = demo.joint_states.iter().map(|j| j.time).collect();
+        Ok(PyRecordingRenderer { demo, frame_times, joint_times, world, camera })
     }
 
     /// Renders the recorded state at each time of `times` (s, the recording's clock: the last
     /// `/tf` frame and joint state at or before it): uint8 array (len(times), height, width, 3).
     fn render<'py>(&mut self, py: Python<'py>, times: PyReadonlyArray1<'py, f64>) -> PyResult<Bound<'py, PyAny>> {
         let times: Vec<f64> = times.as_slice()?.to_vec();
-        let (w, h) = (self.width, self.height);
-        let (demo, world) = (&self.demo, &mut self.world);
+        let (w, h) = (self.camera.width as usize, self.camera.height as usize);
+        let PyRecordingRenderer { demo, frame_times, joint_times, world, camera } = self;
         let rgb = py
             .detach(|| {
                 guarded(|| {
-                    let frame_times: Vec<f64> = demo.frames.iter().map(|f| f.time).collect();
-                    let joint_times: Vec<f64> = demo.joint_states.iter().map(|j| j.time).collect();
-                    let cam = camera(w, h);
-                    let mut rgb = Vec::with_capacity(times.len() * (w * h * 3) as usize);
+                    let mut rgb = Vec::with_capacity(times.len() * w * h * 3);
                     for t in &times {
                         let poses: &[Option<nalgebra::Isometry3<f64>>] =
-                            if frame_times.is_empty() { &[] } else { &demo.frames[at_or_before(&frame_times, *t)].poses };
-                        let joints = (!joint_times.is_empty()).then(|| &demo.joint_states[at_or_before(&joint_times, *t)]);
+                            if frame_times.is_empty() { &[] } else { &demo.frames[at_or_before(frame_times, *t)].poses };
+                        let joints = (!joint_times.is_empty()).then(|| &demo.joint_states[at_or_before(joint_times, *t)]);
                         world
                             .show(&demo.frame_names, poses, joints.map(|j| (j.names.as_slice(), j.positions.as_slice())))
                             .map_err(|e| crate::EnvError::arg("path", e.to_string()))?;
-                        rgb.extend(render(world, &cam).image.rgb);
+                        rgb.extend(render(world, camera).image.rgb);
                     }
                     Ok(rgb)
                 })
             })
             .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(PyArray1::from_vec(py, rgb).reshape([times.len(), h as usize, w as usize, 3])?.into_any())
+        Ok(PyArray1::from_vec(py, rgb).reshape([times.len(), h, w, 3])?.into_any())
     }
 }

@@ -69,9 +69,7 @@ fn perception_of(k: f64) -> Result<slhap_sim::perception::PerceptionParams, Usag
 /// Runs `slhap validate`.
 pub fn run(a: ValidateArgs) -> anyhow::Result<()> {
     for (name, n) in [("--perturb", a.perturb), ("--command", a.command), ("--main1", a.main1)] {
-        if n > 1000 {
-            return Err(UsageError(format!("{name} {n}: expected at most 1000")).into());
-        }
+        crate::args::at_most_runs(name, n)?;
     }
     slhap_execute::validate::scene_indices(a.perturb, &a.scenes).map_err(|e| UsageError(format!("--scenes {e}")))?;
     if let Some(d) = &a.record {

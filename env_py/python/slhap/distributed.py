@@ -39,6 +39,8 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Iterable
 
+import numpy as np
+
 from . import _native
 
 #: The test hook's environment variable (see the module docs).
@@ -105,8 +107,6 @@ def _generate_task(job: dict[str, Any], seed: int, scene: dict[str, Any]) -> tup
     _maybe_die()
     # As a NumPy array the bytes travel out of band: the driver reads them from the object
     # store's shared memory without a copy.
-    import numpy as np
-
     return np.frombuffer(data, dtype=np.uint8), info
 
 

@@ -273,7 +273,6 @@ class _ImageStats:
     and std over every frame added, quantiles over the frames at ``sample`` indices."""
 
     def __init__(self, frames: int):
-        self.n = 0
         self.lo = np.full(3, np.inf)
         self.hi = np.full(3, -np.inf)
         self.sum = np.zeros(3)
@@ -281,10 +280,11 @@ class _ImageStats:
         self.sample = set(np.linspace(0, frames - 1, min(frames, _QUANTILE_FRAMES)).round().astype(int).tolist())
         self.kept: list[np.ndarray] = []
         self.frames = 0
+        self.pixels = 0
 
     def add(self, imgs: np.ndarray, first: int) -> None:
         x = imgs.reshape(-1, 3).astype(np.float64) / 255.0
-        self.n += len(x)
+        self.pixels += len(x)
         self.lo = np.minimum(self.lo, x.min(0))
         self.hi = np.maximum(self.hi, x.max(0))
         self.sum += x.sum(0)
@@ -295,8 +295,8 @@ class _ImageStats:
                 self.kept.append(img.reshape(-1, 3))
 
     def result(self) -> dict[str, list]:
-        mean = self.sum / self.n
-        std = np.sqrt(np.maximum(self.sq / self.n - mean * mean, 0.0))
+        mean = self.sum / self.pixels
+        std = np.sqrt(np.maximum(self.sq / self.pixels - mean * mean, 0.0))
         kept = np.concatenate(self.kept).astype(np.float64) / 255.0
         qs = np.quantile(kept, list(QUANTILES.values()), axis=0)
         s = {"min": self.lo, "max": self.hi, "mean": mean, "std": std}
